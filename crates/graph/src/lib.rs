@@ -1,0 +1,1 @@
+//! synctrack-graph (under construction).

@@ -1,0 +1,1 @@
+//! synctrack-report (under construction).

@@ -1,0 +1,1 @@
+//! synctrack-sweep (under construction).

@@ -1,0 +1,1 @@
+//! Runnable examples for synctrack; see the `[[example]]` programs in this folder.

@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 mod failure;
 mod graph_cmd;
 mod run_cmd;
+mod sweep_cmd;
 
 pub use failure::Failure;
 
@@ -31,6 +32,8 @@ enum Command {
     Run(run_cmd::RunArgs),
     /// Print the JSON Schema of scenario files.
     Schema(run_cmd::SchemaArgs),
+    /// Parameter sweeps: run (parallel, resumable, shardable) or merge shard outputs.
+    Sweep(sweep_cmd::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +42,7 @@ fn main() -> ExitCode {
         Command::Graph(cmd) => graph_cmd::main(cmd),
         Command::Run(args) => run_cmd::run(args),
         Command::Schema(args) => run_cmd::schema(args),
+        Command::Sweep(args) => sweep_cmd::main(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -31,12 +31,19 @@ pub struct Trace {
     pub agents: Vec<AgentSeries>,
     /// Input saturation limit, if the law has one (for plots), in the input's units.
     pub u_limit: Option<f64>,
+    /// The 1-based follower id of each series in `agents`. [`Trace::new`] records every
+    /// follower (`1..=N`, so `agents[i - 1]` is follower i); a scenario may record a subset.
+    pub agent_ids: Vec<usize>,
 }
 
 impl Trace {
     /// An empty trace for `followers` agents.
     pub fn new(followers: usize) -> Self {
-        Self { agents: vec![AgentSeries::default(); followers], ..Self::default() }
+        Self::with_agent_ids((1..=followers).collect())
+    }
+    /// An empty trace for the followers `ids` (1-based).
+    pub fn with_agent_ids(ids: Vec<usize>) -> Self {
+        Self { agents: vec![AgentSeries::default(); ids.len()], agent_ids: ids, ..Self::default() }
     }
     /// Number of recorded rows.
     pub fn len(&self) -> usize {
@@ -46,7 +53,7 @@ impl Trace {
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }
-    /// Number of followers.
+    /// Number of recorded followers.
     pub fn followers(&self) -> usize {
         self.agents.len()
     }

@@ -3,48 +3,51 @@
 //! SISO plants in the normal form (1) of Cui, Ge and Ren:
 //! `x_j' = x_{j+1}`, `x_ρ' = b(x) + g(x)(u + d)`, `η' = q(x, η)`, `y = x_1`.
 //!
-//! (Tour to be completed by the plant issue.)
+//! ## Tour
+//! - [`Plant`]: the contract the runner integrates and the control laws read (right-hand
+//!   side, output derivatives, `(b, g)`, internal state, control direction, envelope).
+//! - [`XCell50`]: the X-Cell 50 helicopter of the paper's simulation, eq. (27), with an
+//!   analytic normal form. Built from the serde table [`XCell50Params`] by
+//!   [`XCell50Params::validate`], which derives the throttle term and the hover [`Trim`].
+//!   Sources and status of every constant: `docs/model.md`.
+//! - [`NormalFormPlant`]: a plant given directly by closures b, g, q.
+//! - [`ChainOfIntegrators`]: `y^(ρ) = b + g0 u` with a closed-form response (a test fixture).
+//! - [`AutoNormalForm`]: give `ẋ = f(x) + g(x) u`, `y = h(x)` once, generic over num-dual
+//!   numbers ([`ControlAffineSystem`]); the relative degree, `y … y^(ρ-1)`, b and g follow
+//!   by exact automatic differentiation.
+//! - [`UncertaintySpec`] (seeded per-agent parameter perturbation) and [`DisturbanceSpec`] →
+//!   [`Disturbance`] (zero, constant, sinusoid, band-limited noise in the input channel).
+//!
+//! ```
+//! use synctrack_plant::{Plant, XCell50};
+//!
+//! let heli = XCell50::nominal().unwrap();
+//! let trim = heli.trim();
+//! let (b, g) = heli.normal_form(&trim.state);
+//! assert!(g < 0.0 && heli.control_direction() == -1.0);
+//! assert!((b + g * trim.u).abs() < 1e-9 * b.abs()); // y'''' = 0 at the trim
+//! ```
 #![warn(missing_docs)]
 
-/// A single-input single-output plant that the runner can integrate and that exposes the
-/// quantities of the normal form (1) to a control law.
-///
-/// The physical state `x` has [`Plant::state_dim`] entries in the plant's own coordinates
-/// (for the X-Cell 50: altitude, vertical speed, rotor speed, collective pitch, pitch rate).
-/// Every required method is in place and allocation-free; the `*_vec` conveniences allocate
-/// and are defaulted.
-///
-/// Contract (the runner and the control laws rely on it; add defaulted methods freely,
-/// do not change these signatures):
-pub trait Plant: Send + Sync {
-    /// Dimension of the physical state.
-    fn state_dim(&self) -> usize;
-    /// Relative degree ρ of the output y.
-    fn relative_degree(&self) -> usize;
-    /// Dimension of the internal (zero-dynamics) state η.
-    fn internal_dim(&self) -> usize;
-    /// Right-hand side `dx = F(x, v)` where `v = u + d` is the total input (control plus
-    /// input-channel disturbance). `x.len() == dx.len() == state_dim()`.
-    fn rhs(&self, x: &[f64], v: f64, dx: &mut [f64]);
-    /// Output derivatives `y, y', …, y^(ρ-1)` at `x`; `out.len() == relative_degree()`.
-    fn output_derivatives(&self, x: &[f64], out: &mut [f64]);
-    /// The pair `(b(x), g(x))` with `y^(ρ) = b(x) + g(x) u`.
-    fn normal_form(&self, x: &[f64]) -> (f64, f64);
-    /// Internal state η at `x`; `eta.len() == internal_dim()`.
-    fn internal_state(&self, x: &[f64], eta: &mut [f64]);
-    /// Sign of g(x) over the operating envelope: `+1.0` or `-1.0`.
-    fn control_direction(&self) -> f64;
+mod auto;
+mod chain;
+mod disturbance;
+mod error;
+mod generic;
+mod plant;
+mod uncertainty;
+mod xcell;
 
-    /// Allocating convenience for [`Plant::rhs`].
-    fn rhs_vec(&self, x: &[f64], v: f64) -> Vec<f64> {
-        let mut dx = vec![0.0; self.state_dim()];
-        self.rhs(x, v, &mut dx);
-        dx
-    }
-    /// Allocating convenience for [`Plant::output_derivatives`].
-    fn output_derivatives_vec(&self, x: &[f64]) -> Vec<f64> {
-        let mut out = vec![0.0; self.relative_degree()];
-        self.output_derivatives(x, &mut out);
-        out
-    }
-}
+pub use auto::{
+    AutoNormalForm, ControlAffineSystem, DEFAULT_ZERO_TOLERANCE, MAX_DEPTH, relative_degree_at,
+};
+pub use chain::ChainOfIntegrators;
+pub use disturbance::{Disturbance, DisturbanceSpec, MAX_NOISE_COMPONENTS};
+pub use error::PlantError;
+pub use generic::{NoInternal, NormalFormPlant};
+pub use plant::{EnvelopeViolation, Limit, Plant, first_non_finite};
+pub use uncertainty::UncertaintySpec;
+pub use xcell::{Trim, XCell50, XCell50Envelope, XCell50Equations, XCell50Params};
+
+/// Re-export of the dual-number crate the [`ControlAffineSystem`] methods are generic over.
+pub use num_dual;

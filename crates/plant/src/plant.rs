@@ -1,0 +1,131 @@
+//! The [`Plant`] contract and the [`EnvelopeViolation`] a plant reports when a state leaves
+//! the region where its model is valid.
+
+use std::borrow::Cow;
+use std::fmt;
+
+/// A single-input single-output plant that the runner can integrate and that exposes the
+/// quantities of the normal form (1) to a control law.
+///
+/// The physical state `x` has [`Plant::state_dim`] entries in the plant's own coordinates
+/// (for the X-Cell 50: altitude, vertical speed, rotor speed, collective pitch, pitch rate).
+/// Every required method is in place and allocation-free; the `*_vec` conveniences allocate
+/// and are defaulted.
+///
+/// Contract (the runner and the control laws rely on it; add defaulted methods freely,
+/// do not change these signatures):
+///
+/// ```
+/// use synctrack_plant::{ChainOfIntegrators, Plant};
+///
+/// // y''' = 2 + 0.5 u: a triple integrator with drift 2 and gain 0.5.
+/// let plant = ChainOfIntegrators::constant(3, 2.0, 0.5).unwrap();
+/// let x = [1.0, -1.0, 4.0];
+/// let mut dx = [0.0; 3];
+/// plant.rhs(&x, 2.0, &mut dx);
+/// assert_eq!(dx, [-1.0, 4.0, 2.0 + 0.5 * 2.0]);
+/// assert_eq!(plant.normal_form(&x), (2.0, 0.5));
+/// assert_eq!(plant.output_derivatives_vec(&x), vec![1.0, -1.0, 4.0]);
+/// assert_eq!(plant.control_direction(), 1.0);
+/// assert!(plant.envelope_violation(&[f64::NAN, 0.0, 0.0]).is_some());
+/// ```
+pub trait Plant: Send + Sync {
+    /// Dimension of the physical state.
+    fn state_dim(&self) -> usize;
+    /// Relative degree ρ of the output y.
+    fn relative_degree(&self) -> usize;
+    /// Dimension of the internal (zero-dynamics) state η.
+    fn internal_dim(&self) -> usize;
+    /// Right-hand side `dx = F(x, v)` where `v = u + d` is the total input (control plus
+    /// input-channel disturbance). `x.len() == dx.len() == state_dim()`.
+    fn rhs(&self, x: &[f64], v: f64, dx: &mut [f64]);
+    /// Output derivatives `y, y', …, y^(ρ-1)` at `x`; `out.len() == relative_degree()`.
+    fn output_derivatives(&self, x: &[f64], out: &mut [f64]);
+    /// The pair `(b(x), g(x))` with `y^(ρ) = b(x) + g(x) u`.
+    fn normal_form(&self, x: &[f64]) -> (f64, f64);
+    /// Internal state η at `x`; `eta.len() == internal_dim()`.
+    fn internal_state(&self, x: &[f64], eta: &mut [f64]);
+    /// Sign of g(x) over the operating envelope: `+1.0` or `-1.0`.
+    fn control_direction(&self) -> f64;
+
+    /// Allocating convenience for [`Plant::rhs`].
+    fn rhs_vec(&self, x: &[f64], v: f64) -> Vec<f64> {
+        let mut dx = vec![0.0; self.state_dim()];
+        self.rhs(x, v, &mut dx);
+        dx
+    }
+    /// Allocating convenience for [`Plant::output_derivatives`].
+    fn output_derivatives_vec(&self, x: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.relative_degree()];
+        self.output_derivatives(x, &mut out);
+        out
+    }
+
+    /// Whether `x` has left the region where the model is valid; `None` while it is inside.
+    ///
+    /// The runner calls this after each integration period and stops the run on `Some`,
+    /// naming the time, the agent and the violation. The default reports the first
+    /// non-finite entry of `x`; plants with physical limits (the X-Cell 50's rotor speed,
+    /// pitch and altitude bounds) override it. Allocation-free while nothing is violated.
+    fn envelope_violation(&self, x: &[f64]) -> Option<EnvelopeViolation> {
+        first_non_finite(x)
+    }
+
+    /// Human-readable name of state entry `index`, used in messages. Default `x[index]`.
+    fn state_label(&self, index: usize) -> Cow<'static, str> {
+        Cow::Owned(format!("x[{index}]"))
+    }
+}
+
+/// Report the first non-finite entry of `x`, if any (the default envelope).
+pub fn first_non_finite(x: &[f64]) -> Option<EnvelopeViolation> {
+    x.iter()
+        .position(|v| !v.is_finite())
+        .map(|index| EnvelopeViolation {
+            index,
+            quantity: Cow::Owned(format!("x[{index}]")),
+            value: x[index],
+            limit: Limit::Finite,
+        })
+}
+
+/// Which bound a state entry crossed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Limit {
+    /// The value is NaN or infinite.
+    Finite,
+    /// The value is below (or, for an open bound, at) this minimum.
+    Min(f64),
+    /// The value is above this maximum.
+    Max(f64),
+    /// The absolute value is above this bound.
+    AbsMax(f64),
+}
+
+/// A state entry outside the plant's valid region, as reported by
+/// [`Plant::envelope_violation`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvelopeViolation {
+    /// Index of the state entry.
+    pub index: usize,
+    /// What the entry is, for messages (`"rotor speed z3 (rad/s)"`).
+    pub quantity: Cow<'static, str>,
+    /// The offending value.
+    pub value: f64,
+    /// The bound it crossed.
+    pub limit: Limit,
+}
+
+impl fmt::Display for EnvelopeViolation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (q, v) = (&self.quantity, self.value);
+        match self.limit {
+            Limit::Finite => write!(f, "{q} is not finite ({v})"),
+            Limit::Min(m) => write!(f, "{q} = {v} is below its minimum {m}"),
+            Limit::Max(m) => write!(f, "{q} = {v} is above its maximum {m}"),
+            Limit::AbsMax(m) => write!(f, "|{q}| = {} exceeds its bound {m}", v.abs()),
+        }
+    }
+}
+
+impl std::error::Error for EnvelopeViolation {}

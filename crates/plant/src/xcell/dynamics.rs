@@ -1,0 +1,217 @@
+//! Equations (27), the analytic normal form of model.md, and the envelope check.
+
+use std::borrow::Cow;
+
+use num_dual::DualNum;
+
+use super::XCell50;
+use crate::auto::ControlAffineSystem;
+use crate::plant::{EnvelopeViolation, Limit, Plant, first_non_finite};
+
+/// Quantities shared by the output derivatives and the normal form.
+struct Terms {
+    /// c(z4).
+    c: f64,
+    /// c'(z4).
+    cp: f64,
+    /// sqrt(a5 + a6 z4).
+    s: f64,
+    /// z3^2.
+    z3sq: f64,
+    /// sin z4.
+    sin4: f64,
+    /// Right-hand sides of z2', z3', z5' without the input.
+    f2: f64,
+    f3: f64,
+    f5: f64,
+    /// y''' = (a1 + 2 a2 z2) f2 + 2 c z3 f3 + c' z3^2 z5.
+    y3: f64,
+}
+
+impl XCell50 {
+    #[inline]
+    fn terms(&self, x: &[f64]) -> Terms {
+        let a = &self.a;
+        let (z2, z3, z4, z5) = (x[1], x[2], x[3], x[4]);
+        let s = (a[5] + a[6] * z4).sqrt();
+        let c = a[3] + a[4] * z4 - s;
+        let cp = a[4] - self.half_a6 / s;
+        let z3sq = z3 * z3;
+        let sin4 = z4.sin();
+        let f2 = a[0] + a[1] * z2 + a[2] * z2 * z2 + c * z3sq;
+        let f3 = a[7] + a[8] * z3 + (a[9] * sin4 + a[10]) * z3sq + self.a_th;
+        let f5 = a[11] + a[12] * z4 + a[13] * z3sq * sin4 + a[14] * z5;
+        let y3 = (a[1] + self.two_a2 * z2) * f2 + 2.0 * c * z3 * f3 + cp * z3sq * z5;
+        Terms {
+            c,
+            cp,
+            s,
+            z3sq,
+            sin4,
+            f2,
+            f3,
+            f5,
+            y3,
+        }
+    }
+
+    /// `(b(x), g(x))` from the closed-form derivative of y''' (model.md).
+    #[inline]
+    pub(crate) fn normal_form_at(&self, x: &[f64]) -> (f64, f64) {
+        let a = &self.a;
+        let t = self.terms(x);
+        let (z2, z3, z4, z5) = (x[1], x[2], x[3], x[4]);
+        let cpp = self.quarter_a6_sq / (t.s * t.s * t.s);
+        let f3_dot =
+            (a[8] + 2.0 * (a[9] * t.sin4 + a[10]) * z3) * t.f3 + a[9] * z4.cos() * t.z3sq * z5;
+        let b = self.two_a2 * t.f2 * t.f2
+            + (a[1] + self.two_a2 * z2) * t.y3
+            + 4.0 * t.cp * z3 * t.f3 * z5
+            + 2.0 * t.c * t.f3 * t.f3
+            + 2.0 * t.c * z3 * f3_dot
+            + cpp * t.z3sq * z5 * z5
+            + t.cp * t.z3sq * t.f5;
+        let g = -self.k1 * t.cp * t.z3sq;
+        (b, g)
+    }
+
+    /// The envelope check shared by the [`Plant`] and [`ControlAffineSystem`] impls.
+    #[inline]
+    fn check_envelope(&self, x: &[f64]) -> Option<EnvelopeViolation> {
+        if let Some(mut v) = first_non_finite(x) {
+            v.quantity = Self::label_cow(v.index);
+            return Some(v);
+        }
+        let e = &self.params.envelope;
+        let out = |index: usize, limit: Limit| {
+            Some(EnvelopeViolation {
+                index,
+                quantity: Self::label_cow(index),
+                value: x[index],
+                limit,
+            })
+        };
+        if x[2] <= e.rotor_speed_min {
+            return out(2, Limit::Min(e.rotor_speed_min));
+        }
+        if x[2] > e.rotor_speed_max {
+            return out(2, Limit::Max(e.rotor_speed_max));
+        }
+        if x[3] < e.pitch_min {
+            return out(3, Limit::Min(e.pitch_min));
+        }
+        if x[3] > e.pitch_max {
+            return out(3, Limit::Max(e.pitch_max));
+        }
+        if x[0] < e.altitude_min {
+            return out(0, Limit::Min(e.altitude_min));
+        }
+        if x[0] > e.altitude_max {
+            return out(0, Limit::Max(e.altitude_max));
+        }
+        if x[1].abs() > e.vertical_speed_max {
+            return out(1, Limit::AbsMax(e.vertical_speed_max));
+        }
+        if x[4].abs() > e.pitch_rate_max {
+            return out(4, Limit::AbsMax(e.pitch_rate_max));
+        }
+        None
+    }
+}
+
+impl Plant for XCell50 {
+    fn state_dim(&self) -> usize {
+        5
+    }
+    fn relative_degree(&self) -> usize {
+        4
+    }
+    fn internal_dim(&self) -> usize {
+        1
+    }
+    #[inline]
+    fn rhs(&self, x: &[f64], v: f64, dx: &mut [f64]) {
+        self.drift_generic(x, dx);
+        dx[4] -= self.k1 * v;
+    }
+    #[inline]
+    fn output_derivatives(&self, x: &[f64], out: &mut [f64]) {
+        let t = self.terms(x);
+        out[0] = x[0];
+        out[1] = x[1];
+        out[2] = t.f2;
+        out[3] = t.y3;
+    }
+    #[inline]
+    fn normal_form(&self, x: &[f64]) -> (f64, f64) {
+        self.normal_form_at(x)
+    }
+    #[inline]
+    fn internal_state(&self, x: &[f64], eta: &mut [f64]) {
+        eta[0] = x[2];
+    }
+    fn control_direction(&self) -> f64 {
+        -1.0
+    }
+    #[inline]
+    fn envelope_violation(&self, x: &[f64]) -> Option<EnvelopeViolation> {
+        self.check_envelope(x)
+    }
+    fn state_label(&self, index: usize) -> Cow<'static, str> {
+        Self::label_cow(index)
+    }
+}
+
+/// The X-Cell 50 as a [`ControlAffineSystem`], for [`crate::AutoNormalForm`]: equations
+/// (27) for any number type, the same code [`Plant::rhs`] runs at `f64`. A separate type so
+/// that the method names shared by the two traits never clash on [`XCell50`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct XCell50Equations(pub XCell50);
+
+impl XCell50 {
+    /// Equations (27) without the input, for any number type.
+    #[inline]
+    pub(crate) fn drift_generic<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], f: &mut [D]) {
+        let a = &self.a;
+        let (z2, z3, z4, z5) = (x[1], x[2], x[3], x[4]);
+        let z3sq = z3 * z3;
+        let sin4 = z4.sin();
+        let c = z4 * a[4] + a[3] - (z4 * a[6] + a[5]).sqrt();
+        f[0] = z2;
+        f[1] = z2 * a[1] + z2 * z2 * a[2] + c * z3sq + a[0];
+        f[2] = z3 * a[8] + (sin4 * a[9] + a[10]) * z3sq + a[7] + self.a_th;
+        f[3] = z5;
+        f[4] = z4 * a[12] + z3sq * sin4 * a[13] + z5 * a[14] + a[11];
+    }
+}
+
+impl ControlAffineSystem for XCell50Equations {
+    fn state_dim(&self) -> usize {
+        5
+    }
+    #[inline]
+    fn drift<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], f: &mut [D]) {
+        self.0.drift_generic(x, f);
+    }
+    #[inline]
+    fn input_field<D: DualNum<Primitive = f64> + Copy>(&self, _x: &[D], g: &mut [D]) {
+        g[..4].fill(D::from(0.0));
+        g[4] = D::from(-self.0.k1);
+    }
+    #[inline]
+    fn output<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D]) -> D {
+        x[0]
+    }
+    fn internal_dim(&self) -> usize {
+        1
+    }
+    fn internal_state(&self, x: &[f64], eta: &mut [f64]) {
+        eta[0] = x[2];
+    }
+    fn envelope_violation(&self, x: &[f64]) -> Option<EnvelopeViolation> {
+        self.0.check_envelope(x)
+    }
+    fn state_label(&self, index: usize) -> Cow<'static, str> {
+        XCell50::label_cow(index)
+    }
+}

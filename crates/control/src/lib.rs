@@ -1,49 +1,59 @@
 //! # synctrack-control
 //!
-//! Per-agent control laws for synchronized tracking.
+//! Per-agent control laws for synchronized tracking: the adaptive NN law of Cui, Ge and Ren
+//! ((4)–(6), (13), (14)) and its baselines, behind one trait the runner calls per agent per
+//! sample. No I/O; `control` and `adapt` allocate nothing.
 //!
-//! (Tour to be completed by the control issue.)
+//! ## Tour
+//! - [`ControlLaw`]: the per-agent contract. [`ControlLaw::control`] takes an
+//!   [`Observation`] (own `x`, `η`, and the reference `y_r, …, y_r^(ρ)`) and returns a
+//!   [`ControlOutput`] (`u`, `s`, `‖θ̂‖`, `φ̂` before adaptation); [`ControlLaw::adapt`] then
+//!   advances the adaptive state over the period. [`ControlLaw::reference_mode`] tells the
+//!   runner whether the reference is the neighbours' average or the leader ([`ReferenceMode`]).
+//! - [`SyncLaw`]: the paper's law, generic over any [`synctrack_nn::Approximator`] shared in an
+//!   `Arc`. Its parameters [`SyncLawParams`] come from a scenario file and are validated
+//!   ([`SyncLawParams::validate`] → [`ValidSyncLawParams`]): Λ Hurwitz ([`is_hurwitz`], by
+//!   Routh–Hurwitz), gains positive and finite, saturation positive, direction ±1. Errors
+//!   ([`ControlError`]) name the field.
+//! - Baselines ([`LawVariant`]): `no_nn` (θ̂ᵀψ removed) and `full_information` (every agent
+//!   tracks the leader). Discretisation of the adaptation ([`Discretisation`]): forward Euler
+//!   (the paper scenario) or the exact exponential-leakage step.
+//!
+//! ## One agent, one sample
+//! ```
+//! use std::sync::Arc;
+//! use synctrack_control::{ControlLaw, Observation, SyncLaw, SyncLawParams};
+//! use synctrack_nn::{CentreLayout, RbfSpec};
+//!
+//! // Relative degree 2 (Λ = (2)), no internal state: Z = (x1, x2, z̄1, z̄2, y_r'') has 5 inputs.
+//! let params = SyncLawParams {
+//!     lambda: vec![2.0], k: 3.0, gamma1: 1.0, sigma1: 0.05, gamma2: 10.0, sigma2: 0.01,
+//!     u_max: 50.0, control_direction: 1.0,
+//!     discretisation: Default::default(), variant: Default::default(),
+//! }
+//! .validate()
+//! .unwrap();
+//! let nn = RbfSpec { inputs: 5, nodes: Some(20), layout: CentreLayout::halton(), width: 2.0,
+//!                    offset: None, scale: None }.validate().unwrap();
+//! let mut law = SyncLaw::new(&params, Arc::new(nn), 0).unwrap();
+//!
+//! let obs = Observation { t: 0.0, x: &[1.0, 0.0], eta: &[], reference: &[0.0, 0.0, 0.0] };
+//! let out = law.control(&obs);
+//! assert_eq!(out.s, 2.0); // s = 2 z̄1 + z̄2 = 2
+//! assert_eq!(out.u, -6.0); // θ̂ = 0, φ̂ = 0: u = −k s
+//! law.adapt(1e-3); // θ̂ += T γ2 ψ s, φ̂ += T γ1 s²/2
+//! assert!((law.phi_hat() - 1e-3 * 2.0).abs() < 1e-15);
+//! ```
 #![warn(missing_docs)]
 
-/// What one agent sees at a sample instant. Slices are borrowed from the runner's buffers.
-#[derive(Debug, Clone, Copy)]
-pub struct Observation<'a> {
-    /// Sample time t_k (s).
-    pub t: f64,
-    /// Own output derivatives `x_i = (y, y', …, y^(ρ-1))`, length ρ.
-    pub x: &'a [f64],
-    /// Own internal state η_i.
-    pub eta: &'a [f64],
-    /// Neighbours' weighted averages `(y_ir, y_ir', …, y_ir^(ρ))`, length ρ + 1.
-    /// For the full-information baseline the runner passes the leader's `(y_d, …, y_d^(ρ))`.
-    pub reference: &'a [f64],
-}
+mod error;
+mod hurwitz;
+mod law;
+mod params;
+mod sync_law;
 
-/// What the law reports about the sample it just computed (recorded before adaptation).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControlOutput {
-    /// Input to apply over the coming period (after saturation).
-    pub u: f64,
-    /// Filtered tracking error s_i.
-    pub s: f64,
-    /// Euclidean norm of the NN weights θ̂_i (before this sample's adaptation).
-    pub theta_norm: f64,
-    /// Bound estimate φ̂_i (before this sample's adaptation).
-    pub phi_hat: f64,
-    /// Whether `u` hit the saturation.
-    pub saturated: bool,
-}
-
-/// A per-agent sampled-data control law with its own adaptive state.
-///
-/// Contract (the runner relies on it; add defaulted methods freely, do not change these
-/// signatures). No I/O, no allocation in `control`/`adapt`.
-pub trait ControlLaw: Send {
-    /// Relative degree ρ the law is built for.
-    fn relative_degree(&self) -> usize;
-    /// Compute the input from the observation. Keeps what `adapt` needs (ψ, s).
-    fn control(&mut self, obs: &Observation<'_>) -> ControlOutput;
-    /// Perform the sampled adaptation step over period `dt`, using the quantities stored by
-    /// the last [`ControlLaw::control`] call.
-    fn adapt(&mut self, dt: f64);
-}
+pub use error::ControlError;
+pub use hurwitz::is_hurwitz;
+pub use law::{ControlLaw, ControlOutput, Observation, ReferenceMode};
+pub use params::{Discretisation, LawVariant, SyncLawParams, ValidSyncLawParams};
+pub use sync_law::SyncLaw;

@@ -1,0 +1,155 @@
+//! The per-agent control-law contract: what an agent sees, what it returns.
+
+use crate::ControlError;
+
+/// What one agent sees at a sample instant. Slices are borrowed from the runner's buffers.
+#[derive(Debug, Clone, Copy)]
+pub struct Observation<'a> {
+    /// Sample time t_k (s).
+    pub t: f64,
+    /// Own output derivatives `x_i = (y, y', …, y^(ρ-1))`, length ρ.
+    pub x: &'a [f64],
+    /// Own internal state η_i.
+    pub eta: &'a [f64],
+    /// Neighbours' weighted averages `(y_ir, y_ir', …, y_ir^(ρ))`, length ρ + 1.
+    /// For the full-information baseline the runner passes the leader's `(y_d, …, y_d^(ρ))`.
+    pub reference: &'a [f64],
+}
+
+/// What the law reports about the sample it just computed (recorded before adaptation).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlOutput {
+    /// Input to apply over the coming period (after saturation).
+    pub u: f64,
+    /// Filtered tracking error s_i.
+    pub s: f64,
+    /// Euclidean norm of the NN weights θ̂_i (before this sample's adaptation).
+    pub theta_norm: f64,
+    /// Bound estimate φ̂_i (before this sample's adaptation).
+    pub phi_hat: f64,
+    /// Whether `u` hit the saturation.
+    pub saturated: bool,
+}
+
+/// Which signal the runner passes as [`Observation::reference`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ReferenceMode {
+    /// The weighted average of the neighbours' output derivatives, `y_ir^(m) = Σ_j a_ij y_j^(m)`
+    /// (the paper's (5)); the leader counts as neighbour 0 for the agents that hear it.
+    #[default]
+    Neighbours,
+    /// The leader's own `(y_d, …, y_d^(ρ))`, for every agent (full-information baseline).
+    Leader,
+}
+
+/// A per-agent sampled-data control law with its own adaptive state.
+///
+/// Contract (the runner relies on it; add defaulted methods freely, do not change these
+/// signatures). No I/O, no allocation in `control`/`adapt`.
+///
+/// Per sample the runner calls [`ControlLaw::control`], records the output, applies `u` over
+/// the period, then calls [`ControlLaw::adapt`] with the period. Everything else is defaulted:
+/// which reference the law wants, its saturation, and its adaptive state (for recording and
+/// checkpointing; laws without one keep the defaults).
+///
+/// # Example: a fixed-gain law on the filtered error
+///
+/// ```
+/// use synctrack_control::{ControlLaw, ControlOutput, Observation};
+///
+/// /// `u = −k (λ z̄_1 + z̄_2)` for relative degree 2; nothing to adapt.
+/// struct Pd {
+///     lambda: f64,
+///     k: f64,
+/// }
+///
+/// impl ControlLaw for Pd {
+///     fn relative_degree(&self) -> usize {
+///         2
+///     }
+///     fn control(&mut self, obs: &Observation<'_>) -> ControlOutput {
+///         let s = self.lambda * (obs.x[0] - obs.reference[0]) + (obs.x[1] - obs.reference[1]);
+///         ControlOutput { u: -self.k * s, s, ..ControlOutput::default() }
+///     }
+///     fn adapt(&mut self, _dt: f64) {}
+/// }
+///
+/// let mut law = Pd { lambda: 2.0, k: 3.0 };
+/// let obs = Observation { t: 0.0, x: &[1.0, 0.5], eta: &[], reference: &[0.0, 0.0, 0.0] };
+/// let out = law.control(&obs);
+/// assert_eq!((out.s, out.u), (2.5, -7.5));
+/// law.adapt(1e-3);
+/// // Defaults: neighbours' reference, no saturation, no adaptive state.
+/// assert_eq!(law.reference_mode(), synctrack_control::ReferenceMode::Neighbours);
+/// assert_eq!(law.input_limit(), None);
+/// assert!(law.theta().is_empty());
+/// assert!(law.set_adaptive_state(&[], 0.0).is_err());
+/// ```
+pub trait ControlLaw: Send {
+    /// Relative degree ρ the law is built for.
+    fn relative_degree(&self) -> usize;
+    /// Compute the input from the observation. Keeps what `adapt` needs (ψ, s).
+    fn control(&mut self, obs: &Observation<'_>) -> ControlOutput;
+    /// Perform the sampled adaptation step over period `dt`, using the quantities stored by
+    /// the last [`ControlLaw::control`] call.
+    fn adapt(&mut self, dt: f64);
+
+    /// Which signal the runner must pass as [`Observation::reference`] (default: neighbours).
+    fn reference_mode(&self) -> ReferenceMode {
+        ReferenceMode::Neighbours
+    }
+    /// Dimension of the internal state η the law expects, if it checks one.
+    fn internal_dim(&self) -> Option<usize> {
+        None
+    }
+    /// The saturation limit of `u`, if any (for plots and saturation statistics).
+    fn input_limit(&self) -> Option<f64> {
+        None
+    }
+    /// Current NN weights θ̂ (empty for laws without them).
+    fn theta(&self) -> &[f64] {
+        &[]
+    }
+    /// Current bound estimate φ̂ (0 for laws without one).
+    fn phi_hat(&self) -> f64 {
+        0.0
+    }
+    /// Overwrite the adaptive state (initial conditions, checkpoints, tests).
+    /// `theta.len()` must equal `self.theta().len()`. Default: unsupported.
+    fn set_adaptive_state(&mut self, theta: &[f64], phi_hat: f64) -> Result<(), ControlError> {
+        let _ = (theta, phi_hat);
+        Err(ControlError::Unsupported("set_adaptive_state"))
+    }
+}
+
+impl<L: ControlLaw + ?Sized> ControlLaw for Box<L> {
+    fn relative_degree(&self) -> usize {
+        (**self).relative_degree()
+    }
+    #[inline]
+    fn control(&mut self, obs: &Observation<'_>) -> ControlOutput {
+        (**self).control(obs)
+    }
+    #[inline]
+    fn adapt(&mut self, dt: f64) {
+        (**self).adapt(dt);
+    }
+    fn reference_mode(&self) -> ReferenceMode {
+        (**self).reference_mode()
+    }
+    fn internal_dim(&self) -> Option<usize> {
+        (**self).internal_dim()
+    }
+    fn input_limit(&self) -> Option<f64> {
+        (**self).input_limit()
+    }
+    fn theta(&self) -> &[f64] {
+        (**self).theta()
+    }
+    fn phi_hat(&self) -> f64 {
+        (**self).phi_hat()
+    }
+    fn set_adaptive_state(&mut self, theta: &[f64], phi_hat: f64) -> Result<(), ControlError> {
+        (**self).set_adaptive_state(theta, phi_hat)
+    }
+}

@@ -1,0 +1,321 @@
+//! The paper's adaptive NN law (13)–(14) for one agent, and its baselines.
+
+use std::sync::Arc;
+
+use synctrack_nn::Approximator;
+
+use crate::{
+    ControlError, ControlLaw, ControlOutput, Discretisation, LawVariant, Observation,
+    ReferenceMode, ValidSyncLawParams,
+};
+
+/// One agent's adaptive synchronized-tracking law (Cui, Ge, Ren, (4)–(6), (13), (14)).
+///
+/// Per sample, with `x` the agent's output derivatives, `η` its internal state and
+/// `r = (y_r, …, y_r^(ρ))` the reference ([`ControlLaw::reference_mode`]):
+///
+/// 1. errors `z̄ = x − (y_r, …, y_r^(ρ−1))`, `s = [Λᵀ 1] z̄`;
+/// 2. NN input `Z = (x, η, z̄, y_r^(ρ))` (length `2ρ + dim η + 1`, raw: the approximator's own
+///    normalisation scales it) and basis `ψ = ψ(Z)`;
+/// 3. `u = sat(−sign(g) (θ̂ᵀψ + k s + φ̂ s / 2))`, `sat` clipping to `±u_max`;
+/// 4. after `u` ([`ControlLaw::adapt`]): `θ̂ += T γ2 (ψ s − σ2 θ̂)`,
+///    `φ̂ += T γ1 (s²/2 − σ1 φ̂)` (or their exact exponential form, [`Discretisation`]).
+///
+/// The approximator is shared (`Arc`) by all agents; θ̂, φ̂ and the scratch buffers ψ, Z are
+/// the agent's own, allocated once in [`SyncLaw::new`]. `control` and `adapt` allocate nothing.
+///
+/// The [`LawVariant::NoNn`] baseline keeps no weights and never evaluates the basis;
+/// [`LawVariant::FullInformation`] asks the runner for the leader's signals instead of the
+/// neighbours'.
+pub struct SyncLaw<A: Approximator + ?Sized> {
+    nn: Arc<A>,
+    lambda: Box<[f64]>,
+    k: f64,
+    gamma1: f64,
+    sigma1: f64,
+    gamma2: f64,
+    sigma2: f64,
+    u_max: f64,
+    direction: f64,
+    discretisation: Discretisation,
+    variant: LawVariant,
+    rho: usize,
+    internal_dim: usize,
+    theta: Box<[f64]>,
+    phi_hat: f64,
+    psi: Box<[f64]>,
+    z: Box<[f64]>,
+    s: f64,
+    /// Exponential discretisation: `(T, e^{−γ2σ2T}, (1 − e^{−γ2σ2T})/σ2, e^{−γ1σ1T},
+    /// (1 − e^{−γ1σ1T})/σ1)` for the last period seen.
+    exp_cache: [f64; 5],
+}
+
+impl<A: Approximator + ?Sized> SyncLaw<A> {
+    /// Build one agent's law from validated parameters, the shared approximator and the
+    /// dimension of the agent's internal state η. Checks that the approximator takes
+    /// `2ρ + internal_dim + 1` inputs. θ̂(0) = 0, φ̂(0) = 0 (the paper's initial conditions;
+    /// change them with [`ControlLaw::set_adaptive_state`]). For [`LawVariant::NoNn`] the
+    /// approximator is kept but never evaluated, its size is not checked and θ̂ is empty.
+    ///
+    /// Cost: a handful of small allocations (Λ, θ̂, ψ, Z); clone a built law to make more.
+    pub fn new(
+        params: &ValidSyncLawParams,
+        nn: Arc<A>,
+        internal_dim: usize,
+    ) -> Result<Self, ControlError> {
+        let p = params.get();
+        let rho = params.relative_degree();
+        let n = 2 * rho + internal_dim + 1;
+        let uses_nn = p.variant != LawVariant::NoNn;
+        if uses_nn && nn.input_dim() != n {
+            return Err(ControlError::DimensionMismatch {
+                what: "approximator input_dim (2ρ + dim η + 1)",
+                expected: n,
+                got: nn.input_dim(),
+            });
+        }
+        let l = if uses_nn { nn.num_basis() } else { 0 };
+        Ok(Self {
+            nn,
+            lambda: p.lambda.clone().into_boxed_slice(),
+            k: p.k,
+            gamma1: p.gamma1,
+            sigma1: p.sigma1,
+            gamma2: p.gamma2,
+            sigma2: p.sigma2,
+            u_max: p.u_max,
+            direction: p.control_direction,
+            discretisation: p.discretisation,
+            variant: p.variant,
+            rho,
+            internal_dim,
+            theta: vec![0.0; l].into_boxed_slice(),
+            phi_hat: 0.0,
+            psi: vec![0.0; l].into_boxed_slice(),
+            z: vec![0.0; n].into_boxed_slice(),
+            s: 0.0,
+            exp_cache: [f64::NAN; 5],
+        })
+    }
+
+    /// Which law this is.
+    pub fn variant(&self) -> LawVariant {
+        self.variant
+    }
+    /// The shared approximator.
+    pub fn approximator(&self) -> &Arc<A> {
+        &self.nn
+    }
+    /// The basis ψ(Z) of the last [`ControlLaw::control`] call (empty for `no_nn`).
+    pub fn psi(&self) -> &[f64] {
+        &self.psi
+    }
+    /// The NN input Z = (x, η, z̄, y_r^(ρ)) of the last call (z̄ is the middle block).
+    pub fn nn_input(&self) -> &[f64] {
+        &self.z
+    }
+    /// The filtered error s of the last call.
+    pub fn last_s(&self) -> f64 {
+        self.s
+    }
+
+    /// Leakage factors and input gains `(a2, b2, a1, b1)`: θ̂ ← a2 θ̂ + b2 ψ s,
+    /// φ̂ ← a1 φ̂ + b1 s²/2.
+    #[inline]
+    fn step_coefficients(&mut self, dt: f64) -> (f64, f64, f64, f64) {
+        match self.discretisation {
+            Discretisation::Euler => (
+                1.0 - dt * self.gamma2 * self.sigma2,
+                dt * self.gamma2,
+                1.0 - dt * self.gamma1 * self.sigma1,
+                dt * self.gamma1,
+            ),
+            Discretisation::Exponential => {
+                if self.exp_cache[0] != dt {
+                    // 1 − e^{−x} = −expm1(−x), accurate for small x.
+                    let x2 = self.gamma2 * self.sigma2 * dt;
+                    let x1 = self.gamma1 * self.sigma1 * dt;
+                    self.exp_cache = [
+                        dt,
+                        (-x2).exp(),
+                        -(-x2).exp_m1() / self.sigma2,
+                        (-x1).exp(),
+                        -(-x1).exp_m1() / self.sigma1,
+                    ];
+                }
+                let c = self.exp_cache;
+                (c[1], c[2], c[3], c[4])
+            }
+        }
+    }
+}
+
+/// `(θ·ψ, ‖θ‖²)` with four partial sums so the compiler can vectorise the reductions.
+#[inline]
+fn dot_and_norm2(theta: &[f64], psi: &[f64]) -> (f64, f64) {
+    let mut dot = [0.0; 4];
+    let mut nrm = [0.0; 4];
+    let (tc, pc) = (theta.chunks_exact(4), psi.chunks_exact(4));
+    let (tr, pr) = (tc.remainder(), pc.remainder());
+    for (t, p) in tc.zip(pc) {
+        for j in 0..4 {
+            dot[j] += t[j] * p[j];
+            nrm[j] += t[j] * t[j];
+        }
+    }
+    let mut d = (dot[0] + dot[1]) + (dot[2] + dot[3]);
+    let mut n = (nrm[0] + nrm[1]) + (nrm[2] + nrm[3]);
+    for (t, p) in tr.iter().zip(pr) {
+        d += t * p;
+        n += t * t;
+    }
+    (d, n)
+}
+
+impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
+    fn relative_degree(&self) -> usize {
+        self.rho
+    }
+
+    fn control(&mut self, obs: &Observation<'_>) -> ControlOutput {
+        let (rho, m) = (self.rho, self.internal_dim);
+        debug_assert_eq!(obs.x.len(), rho, "x must have ρ entries");
+        debug_assert_eq!(obs.eta.len(), m, "η has the wrong dimension");
+        debug_assert_eq!(
+            obs.reference.len(),
+            rho + 1,
+            "reference must have ρ + 1 entries"
+        );
+        // Z = (x, η, z̄, y_r^(ρ)); zip never indexes out of bounds.
+        let (zx, rest) = self.z.split_at_mut(rho);
+        let (zeta, rest) = rest.split_at_mut(m);
+        let (zbar, zref) = rest.split_at_mut(rho);
+        for (d, &v) in zx.iter_mut().zip(obs.x) {
+            *d = v;
+        }
+        for (d, &v) in zeta.iter_mut().zip(obs.eta) {
+            *d = v;
+        }
+        for ((d, &x), &r) in zbar.iter_mut().zip(obs.x).zip(obs.reference) {
+            *d = x - r;
+        }
+        zref[0] = obs.reference.get(rho).copied().unwrap_or(f64::NAN);
+        // s = λ_1 z̄_1 + … + λ_(ρ−1) z̄_(ρ−1) + z̄_ρ
+        let s = self
+            .lambda
+            .iter()
+            .zip(zbar.iter())
+            .map(|(l, z)| l * z)
+            .sum::<f64>()
+            + zbar[rho - 1];
+        let (nn_term, theta_norm2) = if self.theta.is_empty() {
+            (0.0, 0.0)
+        } else {
+            self.nn.basis(&self.z, &mut self.psi);
+            dot_and_norm2(&self.theta, &self.psi)
+        };
+        let v = nn_term + self.k * s + 0.5 * self.phi_hat * s;
+        let u_raw = -self.direction * v;
+        let u = u_raw.clamp(-self.u_max, self.u_max);
+        self.s = s;
+        ControlOutput {
+            u,
+            s,
+            theta_norm: theta_norm2.sqrt(),
+            phi_hat: self.phi_hat,
+            saturated: u_raw.abs() > self.u_max,
+        }
+    }
+
+    fn adapt(&mut self, dt: f64) {
+        let (a2, b2, a1, b1) = self.step_coefficients(dt);
+        let s = self.s;
+        let c = b2 * s;
+        for (t, &p) in self.theta.iter_mut().zip(self.psi.iter()) {
+            *t = a2 * *t + c * p;
+        }
+        self.phi_hat = a1 * self.phi_hat + b1 * (0.5 * s * s);
+    }
+
+    fn reference_mode(&self) -> ReferenceMode {
+        match self.variant {
+            LawVariant::FullInformation => ReferenceMode::Leader,
+            LawVariant::Synchronised | LawVariant::NoNn => ReferenceMode::Neighbours,
+        }
+    }
+
+    fn internal_dim(&self) -> Option<usize> {
+        Some(self.internal_dim)
+    }
+
+    fn input_limit(&self) -> Option<f64> {
+        self.u_max.is_finite().then_some(self.u_max)
+    }
+
+    fn theta(&self) -> &[f64] {
+        &self.theta
+    }
+
+    fn phi_hat(&self) -> f64 {
+        self.phi_hat
+    }
+
+    fn set_adaptive_state(&mut self, theta: &[f64], phi_hat: f64) -> Result<(), ControlError> {
+        if theta.len() != self.theta.len() {
+            return Err(ControlError::DimensionMismatch {
+                what: "theta",
+                expected: self.theta.len(),
+                got: theta.len(),
+            });
+        }
+        if let Some(k) = theta.iter().position(|v| !v.is_finite()) {
+            return Err(ControlError::invalid(
+                "theta",
+                format!("entry {k} is not finite"),
+            ));
+        }
+        if !phi_hat.is_finite() {
+            return Err(ControlError::invalid(
+                "phi_hat",
+                format!("must be finite, got {phi_hat}"),
+            ));
+        }
+        self.theta.copy_from_slice(theta);
+        self.phi_hat = phi_hat;
+        Ok(())
+    }
+}
+
+impl<A: Approximator + ?Sized> Clone for SyncLaw<A> {
+    /// A copy with the same shared approximator and a copy of the adaptive state.
+    fn clone(&self) -> Self {
+        Self {
+            nn: Arc::clone(&self.nn),
+            lambda: self.lambda.clone(),
+            theta: self.theta.clone(),
+            psi: self.psi.clone(),
+            z: self.z.clone(),
+            ..*self
+        }
+    }
+}
+
+impl<A: Approximator + ?Sized> std::fmt::Debug for SyncLaw<A> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SyncLaw")
+            .field("variant", &self.variant)
+            .field("rho", &self.rho)
+            .field("internal_dim", &self.internal_dim)
+            .field("lambda", &self.lambda)
+            .field("k", &self.k)
+            .field("gammas", &(self.gamma1, self.gamma2))
+            .field("sigmas", &(self.sigma1, self.sigma2))
+            .field("u_max", &self.u_max)
+            .field("control_direction", &self.direction)
+            .field("discretisation", &self.discretisation)
+            .field("theta_len", &self.theta.len())
+            .field("phi_hat", &self.phi_hat)
+            .finish_non_exhaustive()
+    }
+}

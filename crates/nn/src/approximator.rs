@@ -1,0 +1,141 @@
+//! The approximator trait: a basis `ψ: R^n → R^l` for `f(Z) ≈ θᵀ ψ(Z)`.
+
+use std::sync::Arc;
+
+use crate::NnError;
+
+/// A linearly parameterised approximator: a basis `ψ: R^n → R^l`.
+///
+/// Contract (the control laws rely on it; add defaulted methods freely, do not change these
+/// signatures). The hot path [`Approximator::basis`] must not allocate.
+///
+/// One required evaluation ([`Approximator::basis`], in place); everything else is defaulted.
+/// Implement it for your own basis and hand it to a control law inside an [`Arc`] (all agents
+/// of a team share one basis; each keeps its own weights θ̂).
+///
+/// # Example: a polynomial basis
+///
+/// ```
+/// use synctrack_nn::Approximator;
+///
+/// /// ψ(z) = (1, z, z², …, z^degree) of a scalar input.
+/// struct Monomials {
+///     degree: usize,
+/// }
+///
+/// impl Approximator for Monomials {
+///     fn input_dim(&self) -> usize {
+///         1
+///     }
+///     fn num_basis(&self) -> usize {
+///         self.degree + 1
+///     }
+///     fn basis(&self, z: &[f64], psi: &mut [f64]) {
+///         let mut power = 1.0;
+///         for p in psi.iter_mut() {
+///             *p = power;
+///             power *= z[0];
+///         }
+///     }
+/// }
+///
+/// let basis = Monomials { degree: 2 };
+/// let mut psi = [0.0; 3];
+/// // θ = (1, 0, 3): f(z) = 1 + 3 z²,  f(2) = 13.
+/// assert_eq!(basis.evaluate(&[1.0, 0.0, 3.0], &[2.0], &mut psi), 13.0);
+/// assert_eq!(psi, [1.0, 2.0, 4.0]);
+/// // The gradient is optional and not provided here.
+/// assert!(basis.basis_with_gradient(&[2.0], &mut psi, &mut [0.0; 3]).is_err());
+/// ```
+pub trait Approximator: Send + Sync {
+    /// Input dimension n.
+    fn input_dim(&self) -> usize;
+    /// Number of basis functions l.
+    fn num_basis(&self) -> usize;
+    /// Evaluate `psi[k] = ψ_k(z)`; `z.len() == input_dim()`, `psi.len() == num_basis()`.
+    fn basis(&self, z: &[f64], psi: &mut [f64]);
+
+    /// Evaluate the basis and its Jacobian: `psi[k] = ψ_k(z)` and
+    /// `grad[k * n + d] = ∂ψ_k/∂z_d` (row-major `l × n`, one row per basis function).
+    ///
+    /// Optional: the default returns [`NnError::GradientUnsupported`] and leaves the buffers
+    /// unspecified. [`Approximator::has_gradient`] says whether an implementation offers it.
+    fn basis_with_gradient(
+        &self,
+        z: &[f64],
+        psi: &mut [f64],
+        grad: &mut [f64],
+    ) -> Result<(), NnError> {
+        let _ = (z, psi, grad);
+        Err(NnError::GradientUnsupported)
+    }
+
+    /// Whether [`Approximator::basis_with_gradient`] is implemented.
+    fn has_gradient(&self) -> bool {
+        false
+    }
+
+    /// `θᵀ ψ(z)`, using `psi` (length l) as scratch. Allocation-free.
+    fn evaluate(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> f64 {
+        self.basis(z, psi);
+        theta.iter().zip(psi.iter()).map(|(t, p)| t * p).sum()
+    }
+
+    /// Allocating convenience for [`Approximator::basis`].
+    fn basis_vec(&self, z: &[f64]) -> Vec<f64> {
+        let mut psi = vec![0.0; self.num_basis()];
+        self.basis(z, &mut psi);
+        psi
+    }
+}
+
+/// A shared approximator is an approximator (so `Arc<dyn Approximator>` works wherever a
+/// concrete one does).
+impl<A: Approximator + ?Sized> Approximator for Arc<A> {
+    fn input_dim(&self) -> usize {
+        (**self).input_dim()
+    }
+    fn num_basis(&self) -> usize {
+        (**self).num_basis()
+    }
+    #[inline]
+    fn basis(&self, z: &[f64], psi: &mut [f64]) {
+        (**self).basis(z, psi);
+    }
+    fn basis_with_gradient(
+        &self,
+        z: &[f64],
+        psi: &mut [f64],
+        grad: &mut [f64],
+    ) -> Result<(), NnError> {
+        (**self).basis_with_gradient(z, psi, grad)
+    }
+    fn has_gradient(&self) -> bool {
+        (**self).has_gradient()
+    }
+}
+
+/// A boxed approximator is an approximator.
+impl<A: Approximator + ?Sized> Approximator for Box<A> {
+    fn input_dim(&self) -> usize {
+        (**self).input_dim()
+    }
+    fn num_basis(&self) -> usize {
+        (**self).num_basis()
+    }
+    #[inline]
+    fn basis(&self, z: &[f64], psi: &mut [f64]) {
+        (**self).basis(z, psi);
+    }
+    fn basis_with_gradient(
+        &self,
+        z: &[f64],
+        psi: &mut [f64],
+        grad: &mut [f64],
+    ) -> Result<(), NnError> {
+        (**self).basis_with_gradient(z, psi, grad)
+    }
+    fn has_gradient(&self) -> bool {
+        (**self).has_gradient()
+    }
+}

@@ -1,0 +1,125 @@
+//! Gaussian RBF basis values and gradients against the closed form and finite differences.
+
+use std::sync::Arc;
+
+use proptest::prelude::*;
+use synctrack_nn::{Approximator, CentreLayout, NnError, RbfNetwork, RbfSpec};
+
+/// `(exp(−E), E)` with `E = |(z − o)/s − c|² / w²`, written out directly with libm's `exp`.
+fn closed_form(z: &[f64], c: &[f64], w: f64, o: &[f64], s: &[f64]) -> (f64, f64) {
+    let d2: f64 = (0..z.len())
+        .map(|d| ((z[d] - o[d]) / s[d] - c[d]).powi(2))
+        .sum();
+    let e = d2 / (w * w);
+    ((-e).exp(), e)
+}
+
+fn explicit(centres: Vec<Vec<f64>>, width: f64, offset: Vec<f64>, scale: Vec<f64>) -> RbfNetwork {
+    RbfSpec {
+        inputs: offset.len(),
+        nodes: None,
+        layout: CentreLayout::Explicit { centres },
+        width,
+        offset: Some(offset),
+        scale: Some(scale),
+    }
+    .validate()
+    .unwrap()
+}
+
+#[test]
+fn basis_is_one_at_a_centre_and_matches_hand_values() {
+    // One input, centres 0 and 1, w = 2, offset 1, scale 2: Ẑ = (z − 1)/2.
+    let nn = explicit(vec![vec![0.0], vec![1.0]], 2.0, vec![1.0], vec![2.0]);
+    let mut psi = [0.0; 2];
+    nn.basis(&[1.0], &mut psi); // Ẑ = 0: on centre 0, distance 1 to centre 1.
+    assert_eq!(psi[0], 1.0);
+    assert!((psi[1] - (-0.25f64).exp()).abs() < 1e-16);
+    nn.basis(&[5.0], &mut psi); // Ẑ = 2: distances 2 and 1 → exp(−4/4), exp(−1/4).
+    assert!((psi[0] - (-1.0f64).exp()).abs() < 1e-16);
+    assert!((psi[1] - (-0.25f64).exp()).abs() < 1e-16);
+}
+
+#[test]
+fn far_inputs_give_zero_and_nan_propagates() {
+    let nn = explicit(vec![vec![0.0, 0.0]], 1.0, vec![0.0, 0.0], vec![1.0, 1.0]);
+    let mut psi = [1.0];
+    nn.basis(&[30.0, 0.0], &mut psi); // exp(−900) underflows
+    assert_eq!(psi[0], 0.0);
+    nn.basis(&[f64::NAN, 0.0], &mut psi);
+    assert!(psi[0].is_nan());
+}
+
+proptest! {
+    #[test]
+    fn basis_matches_closed_form(
+        centres in prop::collection::vec(prop::collection::vec(-1.0f64..1.0, 3), 1..20),
+        z in prop::collection::vec(-5.0f64..5.0, 3),
+        w in 0.3f64..3.0,
+        offset in prop::collection::vec(-2.0f64..2.0, 3),
+        scale in prop::collection::vec(0.1f64..10.0, 3),
+    ) {
+        let nn = explicit(centres.clone(), w, offset.clone(), scale.clone());
+        let mut psi = vec![0.0; centres.len()];
+        nn.basis(&z, &mut psi);
+        for (k, c) in centres.iter().enumerate() {
+            // Rounding the exponent E differently (the network pre-divides by w) changes
+            // exp(−E) by the relative amount δE ≈ a few ε · E; the exp itself adds ≤ 2 ulps.
+            // So: relative error ≤ 1e-15 + 32 ε E, and absolute error ≤ 2e-15 (E e^−E ≤ 1/e).
+            let (want, e) = closed_form(&z, c, w, &offset, &scale);
+            let err = (psi[k] - want).abs();
+            // Beyond E = 708 the network flushes to 0 (documented; the true value < 3.3e-308).
+            let flushed = e > 708.0 && psi[k] == 0.0;
+            prop_assert!(flushed || (err <= want * (1e-15 + 32.0 * f64::EPSILON * e) && err <= 2e-15),
+                "k = {}: {} vs {} (E = {})", k, psi[k], want, e);
+        }
+    }
+
+    /// Analytic gradient against central differences of the basis itself.
+    #[test]
+    fn gradient_matches_central_differences(
+        centres in prop::collection::vec(prop::collection::vec(-1.0f64..1.0, 4), 1..8),
+        z in prop::collection::vec(-2.0f64..2.0, 4),
+        w in 0.5f64..3.0,
+        scale in prop::collection::vec(0.5f64..4.0, 4),
+    ) {
+        let l = centres.len();
+        let nn = explicit(centres, w, vec![0.1, -0.2, 0.3, 0.0], scale);
+        let mut psi = vec![0.0; l];
+        let mut grad = vec![0.0; l * 4];
+        nn.basis_with_gradient(&z, &mut psi, &mut grad).unwrap();
+        let h = 1e-6;
+        for d in 0..4 {
+            let (mut zp, mut zm) = (z.clone(), z.clone());
+            zp[d] += h;
+            zm[d] -= h;
+            let (pp, pm) = (nn.basis_vec(&zp), nn.basis_vec(&zm));
+            for k in 0..l {
+                let fd = (pp[k] - pm[k]) / (2.0 * h);
+                prop_assert!((grad[k * 4 + d] - fd).abs() < 1e-8, "k {} d {}: {} vs {}", k, d, grad[k * 4 + d], fd);
+            }
+        }
+        prop_assert_eq!(psi, nn.basis_vec(&z));
+    }
+}
+
+#[test]
+fn gradient_rejects_wrong_buffer_sizes() {
+    let nn = explicit(vec![vec![0.0]], 1.0, vec![0.0], vec![1.0]);
+    let err = nn
+        .basis_with_gradient(&[0.0], &mut [0.0], &mut [0.0; 2])
+        .unwrap_err();
+    assert!(matches!(err, NnError::InvalidParam { field: "grad", .. }));
+    assert!(nn.has_gradient());
+}
+
+#[test]
+fn shared_and_boxed_networks_are_approximators() {
+    let nn = explicit(vec![vec![0.5]], 1.0, vec![0.0], vec![1.0]);
+    let direct = nn.basis_vec(&[0.0]);
+    let shared: Arc<dyn Approximator> = Arc::new(nn.clone());
+    assert_eq!(shared.basis_vec(&[0.0]), direct);
+    let boxed: Box<dyn Approximator> = Box::new(nn);
+    assert_eq!(boxed.basis_vec(&[0.0]), direct);
+    assert_eq!(boxed.evaluate(&[2.0], &[0.0], &mut [0.0]), 2.0 * direct[0]);
+}

@@ -1,7 +1,59 @@
 //! # synctrack-sim
 //!
-//! The multi-agent runner. (Tour to be completed by the runner issue.)
+//! The multi-agent runner: a virtual leader, N followers (a plant and a control law each) on
+//! a communication graph, simulated sample by sample exactly as
+//! `shared/notes/paper-scenario.md` defines it, fast and deterministic.
+//!
+//! ## Tour
+//! - [`runner`]: [`Runner`], generic over the plant ([`synctrack_plant::Plant`]), the law
+//!   ([`synctrack_control::ControlLaw`]) and the input disturbance ([`InputDisturbance`]),
+//!   so the per-agent hot path is monomorphised. State is held structure-of-arrays in blocks
+//!   of agents; one pass per sample runs gather → control → adapt → integrate → measure for
+//!   every agent, in parallel (rayon) above a size threshold. No allocation in the step.
+//!   The module docs give the order of operations within a sample.
+//! - [`reference`]: the [`reference::Reference`] trait (the leader's trajectory generator)
+//!   and the paper's all-pole filter [`reference::FilterReference`].
+//! - [`comm`]: the communication model — CSR neighbour lists ([`comm::Topology`]), per-link
+//!   delays, seeded packet loss with hold-last-value, switching schedules.
+//! - [`integrate`]: hand-written RK4 with substeps (the hot path) and adaptive
+//!   Dormand–Prince 5(4) from `differential-equations`.
+//! - [`noise`]: counter-based random numbers, pure functions of (seed, agent, sample), so
+//!   results do not depend on the thread count.
+//! - [`observe`] and [`metrics`]: observers in the argmin style — the runner calls each
+//!   `dyn` [`observe::Observer`] once per sample; [`observe::TraceRecorder`] (decimated
+//!   [`Trace`]), [`metrics::MetricsAccumulator`] (summary statistics), [`observe::Progress`].
+//! - [`scenario`]: the scenario file ([`scenario::ScenarioSpec`], JSON Schema via schemars),
+//!   parsed with JSON paths in errors and validated into a [`scenario::Scenario`]
+//!   ("validate, then run"); [`scenario::Scenario::run`] wires the concrete X-Cell 50 and
+//!   [`synctrack_control::SyncLaw`].
+//! - [`output`]: `trace.csv` and `summary.json` exactly as `shared/notes/interfaces.md`.
+//!
+//! ```
+//! use synctrack_sim::scenario::Scenario;
+//! let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.json")).unwrap();
+//! let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+//! value["horizon"] = serde_json::json!(0.05); // 50 samples
+//! let scenario = Scenario::from_value(value, "paper.json").unwrap();
+//! let outcome = scenario.run(&mut []).unwrap();
+//! assert!(outcome.error.is_none());
+//! assert_eq!(outcome.trace.len(), 6); // every 10th sample of k = 0..=50
+//! ```
 #![warn(missing_docs)]
 
+pub mod comm;
+pub mod error;
+pub mod integrate;
+pub mod metrics;
+pub mod noise;
+pub mod observe;
+pub mod output;
+pub mod reference;
+pub mod runner;
+pub mod scenario;
 pub mod trace;
+
+pub use error::{Divergence, InvalidField, SimError};
+pub use runner::{
+    InputDisturbance, NoDisturbance, ReferenceSource, RunConfig, RunStats, Runner, Team,
+};
 pub use trace::{AgentSeries, Trace};

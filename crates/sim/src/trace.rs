@@ -43,7 +43,11 @@ impl Trace {
     }
     /// An empty trace for the followers `ids` (1-based).
     pub fn with_agent_ids(ids: Vec<usize>) -> Self {
-        Self { agents: vec![AgentSeries::default(); ids.len()], agent_ids: ids, ..Self::default() }
+        Self {
+            agents: vec![AgentSeries::default(); ids.len()],
+            agent_ids: ids,
+            ..Self::default()
+        }
     }
     /// Number of recorded rows.
     pub fn len(&self) -> usize {

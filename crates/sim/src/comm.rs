@@ -1,0 +1,403 @@
+//! The communication model: who hears whom, with which weight, how late, and how reliably.
+//!
+//! At sample `k` follower `i` forms `y_ir^(m) = Σ_j a_ij ỹ_j^(m)` for `m = 0..ρ`, where
+//! `a_ij` is the row-normalised weight of the active topology and `ỹ_j` is what it received
+//! from neighbour `j` over that link:
+//! - ideal (the paper): `ỹ_j(k) = y_j(k)`, the broadcast of the same sample;
+//! - delay `d` samples on the link: `ỹ_j(k) = y_j(max(k − d, 0))`;
+//! - packet loss with probability `p`: each packet is lost independently (a pure function of
+//!   the seed, the link and `k`); a lost packet leaves the last received value in place
+//!   (hold-last-value). The first sample of a topology is always delivered, so there is a
+//!   value to hold;
+//! - switching: a schedule of topologies, each active from its start sample on.
+//!
+//! Neighbour lists are CSR (compressed sparse rows) of in-edges sorted by source, so the sum
+//! runs in a fixed order and costs O(in-degree).
+
+use crate::noise::{Stream, uniform};
+
+/// Row-normalised in-neighbour lists of the followers, with a delay per link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Topology {
+    followers: usize,
+    /// In-edges of follower `i` (0-based) are `offsets[i]..offsets[i + 1]`.
+    offsets: Vec<usize>,
+    /// Source node of each edge: 0 is the leader, `j ≥ 1` follower j.
+    sources: Vec<u32>,
+    /// `a_ij`, each row summing to 1.
+    weights: Vec<f64>,
+    /// Delay of each edge, in samples.
+    delays: Vec<u32>,
+}
+
+impl Topology {
+    /// Build from edges `(from, to, weight)` over nodes `0..=followers` (node 0 the leader).
+    /// Preconditions (the graph crate and the scenario validation check them): nodes in
+    /// range, no edge into 0, no self-loop, weights positive and finite, every follower has
+    /// at least one in-edge. Rows are normalised; edges are ordered by source.
+    pub fn from_edges(followers: usize, edges: &[(usize, usize, f64)]) -> Self {
+        let mut rows: Vec<Vec<(u32, f64)>> = vec![Vec::new(); followers];
+        for &(from, to, w) in edges {
+            rows[to - 1].push((from as u32, w));
+        }
+        let mut offsets = Vec::with_capacity(followers + 1);
+        let (mut sources, mut weights) = (
+            Vec::with_capacity(edges.len()),
+            Vec::with_capacity(edges.len()),
+        );
+        offsets.push(0);
+        for row in &mut rows {
+            row.sort_by_key(|&(j, _)| j);
+            let total: f64 = row.iter().map(|&(_, w)| w).sum();
+            for &(j, w) in row.iter() {
+                sources.push(j);
+                weights.push(w / total);
+            }
+            offsets.push(sources.len());
+        }
+        let delays = vec![0; sources.len()];
+        Self {
+            followers,
+            offsets,
+            sources,
+            weights,
+            delays,
+        }
+    }
+
+    /// The row-normalised in-neighbour lists of a validated graph (its CSR, rows 1..=N).
+    pub fn from_graph(graph: &synctrack_graph::Graph) -> Self {
+        let nb = graph.neighbours();
+        let followers = graph.followers();
+        let ptr = nb.row_ptr();
+        let base = ptr[1];
+        let offsets: Vec<usize> = ptr[1..=followers + 1].iter().map(|p| p - base).collect();
+        let sources = nb.cols()[base..].iter().map(|&j| j as u32).collect();
+        let weights = nb.weights()[base..].to_vec();
+        let delays = vec![0; offsets[followers]];
+        Self {
+            followers,
+            offsets,
+            sources,
+            weights,
+            delays,
+        }
+    }
+
+    /// Every link delayed by `d` samples.
+    pub fn with_uniform_delay(mut self, d: u32) -> Self {
+        self.delays.iter_mut().for_each(|x| *x = d);
+        self
+    }
+
+    /// Set the delay of the link `from → to` (if present); returns whether it exists.
+    pub fn set_link_delay(&mut self, from: usize, to: usize, d: u32) -> bool {
+        let range = self.offsets[to - 1]..self.offsets[to];
+        for e in range {
+            if self.sources[e] as usize == from {
+                self.delays[e] = d;
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Number of followers.
+    pub fn followers(&self) -> usize {
+        self.followers
+    }
+    /// Number of links.
+    pub fn links(&self) -> usize {
+        self.sources.len()
+    }
+    /// Largest link delay (samples).
+    pub fn max_delay(&self) -> u32 {
+        self.delays.iter().copied().max().unwrap_or(0)
+    }
+    /// CSR offsets (`followers + 1` entries).
+    pub fn offsets(&self) -> &[usize] {
+        &self.offsets
+    }
+    /// In-neighbours of follower `i` (0-based) as `(source node, a_ij, delay)`.
+    pub fn in_links(&self, i: usize) -> impl Iterator<Item = (usize, f64, u32)> + '_ {
+        let r = self.offsets[i]..self.offsets[i + 1];
+        r.map(move |e| (self.sources[e] as usize, self.weights[e], self.delays[e]))
+    }
+}
+
+/// One interval of a switching schedule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Phase {
+    /// First sample at which this topology is active.
+    pub start: u64,
+    /// The topology.
+    pub topology: Topology,
+}
+
+/// Seeded packet loss with hold-last-value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PacketLoss {
+    /// Probability that a packet is lost, in `[0, 1)`.
+    pub probability: f64,
+    /// Seed of the loss draws.
+    pub seed: u64,
+}
+
+/// A validated communication model: at least one phase, the first starting at sample 0,
+/// starts strictly increasing, every phase over the same followers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CommModel {
+    phases: Vec<Phase>,
+    loss: Option<PacketLoss>,
+}
+
+impl CommModel {
+    /// The paper's model: one topology, no delay, no loss.
+    pub fn ideal(topology: Topology) -> Self {
+        Self {
+            phases: vec![Phase { start: 0, topology }],
+            loss: None,
+        }
+    }
+
+    /// A switching schedule. Errors name the offending phase.
+    pub fn switching(phases: Vec<Phase>, loss: Option<PacketLoss>) -> Result<Self, String> {
+        let first = phases
+            .first()
+            .ok_or("a schedule needs at least one topology")?;
+        if first.start != 0 {
+            return Err("the first topology must start at sample 0".into());
+        }
+        for (p, w) in phases.windows(2).enumerate() {
+            if w[1].start <= w[0].start {
+                return Err(format!("phase {} does not start after phase {p}", p + 1));
+            }
+            if w[1].topology.followers != w[0].topology.followers {
+                return Err(format!(
+                    "phase {} has a different number of followers",
+                    p + 1
+                ));
+            }
+        }
+        if let Some(l) = loss
+            && !(0.0..1.0).contains(&l.probability)
+        {
+            return Err(format!(
+                "loss probability {} is not in [0, 1)",
+                l.probability
+            ));
+        }
+        Ok(Self { phases, loss })
+    }
+
+    /// With packet loss.
+    pub fn with_loss(mut self, loss: PacketLoss) -> Self {
+        self.loss = Some(loss);
+        self
+    }
+
+    /// The phases in order.
+    pub fn phases(&self) -> &[Phase] {
+        &self.phases
+    }
+    /// Packet loss, if any.
+    pub fn loss(&self) -> Option<PacketLoss> {
+        self.loss
+    }
+    /// Number of followers.
+    pub fn followers(&self) -> usize {
+        self.phases[0].topology.followers
+    }
+    /// Largest delay over all phases (samples).
+    pub fn max_delay(&self) -> u32 {
+        self.phases
+            .iter()
+            .map(|p| p.topology.max_delay())
+            .max()
+            .unwrap_or(0)
+    }
+    /// Index of the phase active at sample `k`.
+    pub fn phase_at(&self, k: u64) -> usize {
+        self.phases.partition_point(|p| p.start <= k) - 1
+    }
+}
+
+/// Read access to the broadcast history: a ring of `depth` slots, each holding one row of
+/// `row_len = ρ + 1` values per node (leader first). The slot being written in the current
+/// pass is excluded, so the split borrow is safe.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RingView<'a> {
+    pub before: &'a [f64],
+    pub after: &'a [f64],
+    pub write_slot: usize,
+    pub depth: usize,
+    pub slot_len: usize,
+    pub row_len: usize,
+}
+
+impl<'a> RingView<'a> {
+    /// The broadcast row of `node` at sample `k` (which must be a stored, readable sample).
+    #[inline]
+    pub fn row(&self, k: u64, node: usize) -> &'a [f64] {
+        let slot = (k % self.depth as u64) as usize;
+        let off = node * self.row_len;
+        if slot < self.write_slot {
+            &self.before[slot * self.slot_len + off..][..self.row_len]
+        } else {
+            debug_assert!(slot > self.write_slot);
+            &self.after[(slot - self.write_slot - 1) * self.slot_len + off..][..self.row_len]
+        }
+    }
+}
+
+/// `out = Σ_j a_ij ỹ_j` for follower `i` at sample `k` under phase `phase`.
+/// `held` is this follower's slice of the hold-last-value buffer for the phase (links ×
+/// row_len), used only with packet loss.
+#[inline]
+pub(crate) fn gather(
+    model: &CommModel,
+    phase: usize,
+    i: usize,
+    k: u64,
+    ring: &RingView<'_>,
+    held: &mut [f64],
+    out: &mut [f64],
+) {
+    let p = &model.phases[phase];
+    let topo = &p.topology;
+    let range = topo.offsets[i]..topo.offsets[i + 1];
+    out.iter_mut().for_each(|v| *v = 0.0);
+    let rl = ring.row_len;
+    match model.loss {
+        None => {
+            for e in range {
+                let src = ring.row(
+                    k.saturating_sub(u64::from(topo.delays[e])),
+                    topo.sources[e] as usize,
+                );
+                let a = topo.weights[e];
+                for (o, y) in out.iter_mut().zip(src) {
+                    *o += a * y;
+                }
+            }
+        }
+        Some(loss) => {
+            let base = topo.offsets[i];
+            for e in range {
+                let hold = &mut held[(e - base) * rl..][..rl];
+                let link_key = ((phase as u64) << 40) | e as u64;
+                let delivered = k == p.start
+                    || uniform(loss.seed, Stream::PacketLoss, link_key, k, 0) >= loss.probability;
+                if delivered {
+                    let src = ring.row(
+                        k.saturating_sub(u64::from(topo.delays[e])),
+                        topo.sources[e] as usize,
+                    );
+                    hold.copy_from_slice(src);
+                }
+                let a = topo.weights[e];
+                for (o, y) in out.iter_mut().zip(hold.iter()) {
+                    *o += a * y;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's graph: 0→1, 1→2, 0→3, 2→3, 3→4, 4→5, 5→6, 1→6.
+    fn paper() -> Topology {
+        let e = [
+            (0, 1),
+            (1, 2),
+            (0, 3),
+            (2, 3),
+            (3, 4),
+            (4, 5),
+            (5, 6),
+            (1, 6),
+        ];
+        Topology::from_edges(6, &e.map(|(a, b)| (a, b, 1.0)))
+    }
+
+    #[test]
+    fn rows_are_normalised_and_sorted_by_source() {
+        let t = paper();
+        let row3: Vec<_> = t.in_links(2).collect();
+        assert_eq!(row3, vec![(0, 0.5, 0), (2, 0.5, 0)]);
+        let row6: Vec<_> = t.in_links(5).collect();
+        assert_eq!(row6, vec![(1, 0.5, 0), (5, 0.5, 0)]);
+        for i in 0..6 {
+            let s: f64 = t.in_links(i).map(|(_, a, _)| a).sum();
+            assert_eq!(s, 1.0);
+        }
+    }
+
+    #[test]
+    fn the_graph_crate_csr_gives_the_same_lists() {
+        let g = synctrack_graph::Graph::from_json_str(
+            r#"{"followers": 6, "edges": [
+            {"from": 0, "to": 1}, {"from": 1, "to": 2}, {"from": 0, "to": 3}, {"from": 2, "to": 3},
+            {"from": 3, "to": 4}, {"from": 4, "to": 5}, {"from": 5, "to": 6}, {"from": 1, "to": 6}]}"#,
+        )
+        .unwrap();
+        assert_eq!(Topology::from_graph(&g), paper());
+    }
+
+    #[test]
+    fn weights_divide_by_the_row_sum() {
+        let t = Topology::from_edges(2, &[(0, 1, 1.0), (0, 2, 1.0), (1, 2, 3.0)]);
+        let row: Vec<_> = t.in_links(1).collect();
+        assert_eq!(row, vec![(0, 0.25, 0), (1, 0.75, 0)]);
+    }
+
+    #[test]
+    fn phase_lookup_picks_the_last_phase_started() {
+        let phases = vec![
+            Phase {
+                start: 0,
+                topology: paper(),
+            },
+            Phase {
+                start: 100,
+                topology: paper(),
+            },
+            Phase {
+                start: 250,
+                topology: paper(),
+            },
+        ];
+        let m = CommModel::switching(phases, None).unwrap();
+        assert_eq!(
+            [0, 99, 100, 249, 250, 10_000].map(|k| m.phase_at(k)),
+            [0, 0, 1, 1, 2, 2]
+        );
+    }
+
+    #[test]
+    fn schedules_that_do_not_start_at_zero_or_go_backwards_are_rejected() {
+        let late = vec![Phase {
+            start: 5,
+            topology: paper(),
+        }];
+        assert!(CommModel::switching(late, None).is_err());
+        let back = vec![
+            Phase {
+                start: 0,
+                topology: paper(),
+            },
+            Phase {
+                start: 0,
+                topology: paper(),
+            },
+        ];
+        assert!(
+            CommModel::switching(back, None)
+                .unwrap_err()
+                .contains("phase 1")
+        );
+    }
+}

@@ -1,0 +1,204 @@
+//! The metrics accumulator: the numbers of `summary.json`, over every follower, at the
+//! recorded sample instants (every `every`-th sample), accumulated in agent order so the
+//! result does not depend on the thread count.
+
+use serde::Serialize;
+
+use crate::observe::{Observer, Sample};
+
+/// Tracking error of one follower.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AgentTracking {
+    /// Follower id (1-based).
+    pub agent: usize,
+    /// max |y_i − y_d| over recorded samples with t ≥ after.
+    pub max_abs_error: f64,
+    /// RMS of y_i − y_d over the same samples.
+    pub rms_error: f64,
+}
+
+/// Tracking errors (`summary.tracking`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Tracking {
+    /// Errors count from this time on (s).
+    pub after: f64,
+    /// Number of sample instants that counted.
+    pub samples: u64,
+    /// Largest per-agent maximum.
+    pub max_abs_error: f64,
+    /// RMS over all agents and samples that counted.
+    pub rms_error: f64,
+    /// Per follower, in order.
+    pub per_agent: Vec<AgentTracking>,
+}
+
+/// Input statistics (`summary.control`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ControlStats {
+    /// max |u_i| over all recorded samples and agents.
+    pub max_abs_u: f64,
+    /// Fraction of (sample, agent) pairs at which u was saturated.
+    pub saturated_fraction: f64,
+    /// The same fraction over samples with t ≥ after only.
+    pub saturated_fraction_after: f64,
+    /// Last recorded time at which some input was saturated (null if never).
+    pub last_saturated_t: Option<f64>,
+}
+
+/// Adaptation statistics (`summary.adaptation`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AdaptationStats {
+    /// max ‖θ̂_i‖.
+    pub max_theta_norm: f64,
+    /// max φ̂_i.
+    pub max_phi_hat: f64,
+}
+
+/// Internal-state range (`summary.internal`), first component of η.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InternalStats {
+    /// Smallest η_i,1.
+    pub min: f64,
+    /// Largest η_i,1.
+    pub max: f64,
+}
+
+/// All metrics of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Tracking errors.
+    pub tracking: Tracking,
+    /// Inputs.
+    pub control: ControlStats,
+    /// Adaptive parameters.
+    pub adaptation: AdaptationStats,
+    /// Internal dynamics.
+    pub internal: InternalStats,
+}
+
+/// Accumulates [`Metrics`] as an observer.
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    every: u64,
+    after: f64,
+    max_err: Vec<f64>,
+    sum_sq: Vec<f64>,
+    counted: u64,
+    pairs: u64,
+    sat: u64,
+    pairs_after: u64,
+    sat_after: u64,
+    last_sat: Option<f64>,
+    max_u: f64,
+    max_theta: f64,
+    max_phi: f64,
+    eta_min: f64,
+    eta_max: f64,
+}
+
+impl MetricsAccumulator {
+    /// Metrics over `followers` agents at every `every`-th sample; errors from `after` on.
+    pub fn new(followers: usize, every: u64, after: f64) -> Self {
+        Self {
+            every: every.max(1),
+            after,
+            max_err: vec![0.0; followers],
+            sum_sq: vec![0.0; followers],
+            counted: 0,
+            pairs: 0,
+            sat: 0,
+            pairs_after: 0,
+            sat_after: 0,
+            last_sat: None,
+            max_u: 0.0,
+            max_theta: 0.0,
+            max_phi: f64::NEG_INFINITY,
+            eta_min: f64::INFINITY,
+            eta_max: f64::NEG_INFINITY,
+        }
+    }
+
+    /// The metrics so far.
+    pub fn metrics(&self) -> Metrics {
+        let n = self.max_err.len();
+        let per_agent: Vec<AgentTracking> = (0..n)
+            .map(|i| AgentTracking {
+                agent: i + 1,
+                max_abs_error: self.max_err[i],
+                rms_error: rms(self.sum_sq[i], self.counted),
+            })
+            .collect();
+        let total_sq: f64 = self.sum_sq.iter().sum();
+        let frac = |a: u64, b: u64| if b == 0 { 0.0 } else { a as f64 / b as f64 };
+        Metrics {
+            tracking: Tracking {
+                after: self.after,
+                samples: self.counted,
+                max_abs_error: self.max_err.iter().copied().fold(0.0, f64::max),
+                rms_error: rms(total_sq, self.counted * n as u64),
+                per_agent,
+            },
+            control: ControlStats {
+                max_abs_u: self.max_u,
+                saturated_fraction: frac(self.sat, self.pairs),
+                saturated_fraction_after: frac(self.sat_after, self.pairs_after),
+                last_saturated_t: self.last_sat,
+            },
+            adaptation: AdaptationStats {
+                max_theta_norm: self.max_theta,
+                max_phi_hat: self.max_phi,
+            },
+            internal: InternalStats {
+                min: self.eta_min,
+                max: self.eta_max,
+            },
+        }
+    }
+}
+
+fn rms(sum_sq: f64, count: u64) -> f64 {
+    if count == 0 {
+        f64::NAN
+    } else {
+        (sum_sq / count as f64).sqrt()
+    }
+}
+
+impl Observer for MetricsAccumulator {
+    fn observe(&mut self, s: &Sample<'_>) {
+        if !s.k.is_multiple_of(self.every) {
+            return;
+        }
+        let y_d = s.y_d();
+        let counts = s.t >= self.after;
+        let mut any_sat = false;
+        for (i, a) in s.agents().enumerate() {
+            if counts {
+                let e = a.y - y_d;
+                self.max_err[i] = self.max_err[i].max(e.abs());
+                self.sum_sq[i] += e * e;
+            }
+            self.max_u = self.max_u.max(a.u.abs());
+            self.max_theta = self.max_theta.max(a.theta_norm);
+            self.max_phi = self.max_phi.max(a.phi_hat);
+            self.eta_min = self.eta_min.min(a.eta);
+            self.eta_max = self.eta_max.max(a.eta);
+            if a.saturated {
+                any_sat = true;
+                self.sat += 1;
+                if counts {
+                    self.sat_after += 1;
+                }
+            }
+        }
+        let n = s.followers() as u64;
+        self.pairs += n;
+        if counts {
+            self.counted += 1;
+            self.pairs_after += n;
+        }
+        if any_sat {
+            self.last_sat = Some(s.t);
+        }
+    }
+}

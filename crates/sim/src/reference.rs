@@ -1,0 +1,222 @@
+//! The virtual leader: a generator of the desired trajectory `y_d` and its derivatives.
+//!
+//! The paper's leader is the 4th-order filter
+//! `y_d^(ρ) = gain·h_ref(t) − Σ_{m<ρ} a_m y_d^(m)` (transfer function
+//! `gain / (s^ρ + a_{ρ−1} s^{ρ−1} + … + a_0)`), driven by `h_ref(t) = offset + amplitude·sin(ω t + phase)`.
+//! Its state is `x_d = (y_d, …, y_d^(ρ−1))`; the leader broadcasts `x_d` and the filter's
+//! right-hand side `y_d^(ρ)` at the sample instant.
+
+use crate::integrate::Rhs;
+
+/// A desired-trajectory generator. The runner owns its state vector and integrates it over
+/// each period with the same integrator as the plants (so a generator is an ODE
+/// `z' = f(t, z)`; an analytic trajectory has `state_dim() == 0`).
+///
+/// ```
+/// use synctrack_sim::reference::Reference;
+/// /// y_d = sin t, given in closed form: no state.
+/// struct Sine;
+/// impl Reference for Sine {
+///     fn order(&self) -> usize { 2 }
+///     fn state_dim(&self) -> usize { 0 }
+///     fn rhs(&self, _t: f64, _z: &[f64], _dz: &mut [f64]) {}
+///     fn output(&self, t: f64, _z: &[f64], out: &mut [f64]) {
+///         out[0] = t.sin();
+///         out[1] = t.cos();
+///         out[2] = -t.sin();
+///     }
+/// }
+/// let mut row = [0.0; 3];
+/// Sine.output(0.0, &[], &mut row);
+/// assert_eq!(row, [0.0, 1.0, 0.0]);
+/// ```
+pub trait Reference: Send + Sync {
+    /// The number ρ of derivatives the followers need (`output` writes ρ + 1 values).
+    fn order(&self) -> usize;
+    /// Dimension of the generator's own state.
+    fn state_dim(&self) -> usize;
+    /// Right-hand side of the generator's state equation.
+    fn rhs(&self, t: f64, z: &[f64], dz: &mut [f64]);
+    /// The broadcast row `(y_d, y_d', …, y_d^(ρ))` at time `t` and state `z`.
+    fn output(&self, t: f64, z: &[f64], out: &mut [f64]);
+}
+
+/// Adapter so a reference can be integrated like any other system.
+pub(crate) struct ReferenceRhs<'a>(pub &'a dyn Reference);
+
+impl Rhs for ReferenceRhs<'_> {
+    fn eval(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.0.rhs(t, x, dx);
+    }
+}
+
+/// The filter's input `h_ref(t) = offset + amplitude·sin(frequency·t + phase)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sinusoid {
+    /// Constant part.
+    pub offset: f64,
+    /// Amplitude of the sine.
+    pub amplitude: f64,
+    /// Angular frequency (rad/s).
+    pub frequency: f64,
+    /// Phase (rad).
+    pub phase: f64,
+}
+
+impl Sinusoid {
+    /// Value at `t`.
+    #[inline]
+    pub fn at(&self, t: f64) -> f64 {
+        self.offset + self.amplitude * (self.frequency * t + self.phase).sin()
+    }
+}
+
+/// The all-pole filter `gain / (s^ρ + a_{ρ−1} s^{ρ−1} + … + a_0)` driven by a [`Sinusoid`],
+/// in companion (controllable canonical) form with state `(y_d, …, y_d^(ρ−1))`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilterReference {
+    /// `a_0, …, a_{ρ−1}` (lowest order first).
+    a: Vec<f64>,
+    gain: f64,
+    input: Sinusoid,
+}
+
+impl FilterReference {
+    /// A filter from its denominator written highest power first, monic:
+    /// `[1, a_{ρ−1}, …, a_0]`. `denominator.len() ≥ 2`, leading entry 1 (checked by the
+    /// scenario validation; here it is a precondition).
+    pub fn new(denominator: &[f64], gain: f64, input: Sinusoid) -> Self {
+        let a: Vec<f64> = denominator[1..].iter().rev().copied().collect();
+        Self { a, gain, input }
+    }
+
+    /// The driving input.
+    pub fn input(&self) -> &Sinusoid {
+        &self.input
+    }
+
+    /// Steady-state gain `gain / a_0` (1 for the paper's filter).
+    pub fn dc_gain(&self) -> f64 {
+        self.gain / self.a[0]
+    }
+
+    #[inline]
+    fn highest(&self, t: f64, z: &[f64]) -> f64 {
+        let mut acc = self.gain * self.input.at(t);
+        for (am, zm) in self.a.iter().zip(z) {
+            acc -= am * zm;
+        }
+        acc
+    }
+}
+
+impl Reference for FilterReference {
+    fn order(&self) -> usize {
+        self.a.len()
+    }
+    fn state_dim(&self) -> usize {
+        self.a.len()
+    }
+    fn rhs(&self, t: f64, z: &[f64], dz: &mut [f64]) {
+        let r = self.a.len();
+        dz[..r - 1].copy_from_slice(&z[1..r]);
+        dz[r - 1] = self.highest(t, z);
+    }
+    fn output(&self, t: f64, z: &[f64], out: &mut [f64]) {
+        let r = self.a.len();
+        out[..r].copy_from_slice(&z[..r]);
+        out[r] = self.highest(t, z);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::{Scratch, rk4_advance};
+
+    const PAPER_DEN: [f64; 5] = [1.0, 12.6, 64.19, 154.35, 150.056];
+
+    fn paper(amplitude: f64) -> FilterReference {
+        let input = Sinusoid {
+            offset: 5.5,
+            amplitude,
+            frequency: 1.0,
+            phase: 0.0,
+        };
+        FilterReference::new(&PAPER_DEN, 150.056, input)
+    }
+
+    fn simulate(f: &FilterReference, z: &mut [f64], t_end: f64, dt: f64) {
+        let steps = (t_end / dt).round() as u64;
+        let mut w = Scratch::new(z.len());
+        for k in 0..steps {
+            rk4_advance(&ReferenceRhs(f), k as f64 * dt, dt, 1, z, &mut w);
+        }
+    }
+
+    #[test]
+    fn constant_input_is_tracked_with_unit_dc_gain() {
+        // gain = a_0 = 150.056: the DC gain is 1, so y_d → h_ref for constant h_ref.
+        let f = paper(0.0);
+        assert!((f.dc_gain() - 1.0).abs() < 1e-15);
+        let mut z = [0.0; 4];
+        simulate(&f, &mut z, 20.0, 1e-3);
+        assert!((z[0] - 5.5).abs() < 1e-6, "y_d = {}", z[0]);
+        assert!(z[1].abs() < 1e-6 && z[2].abs() < 1e-5 && z[3].abs() < 1e-4);
+    }
+
+    #[test]
+    fn starting_at_the_equilibrium_stays_there() {
+        // x_d(0) = (5.5, 0, 0, 0) is the equilibrium for h_ref ≡ 5.5: the right-hand side is 0.
+        let f = paper(0.0);
+        let mut row = [1.0; 5];
+        f.output(0.0, &[5.5, 0.0, 0.0, 0.0], &mut row);
+        assert_eq!(row, [5.5, 0.0, 0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn sine_response_matches_the_frequency_response_in_steady_state() {
+        // Steady state for h = 5.5 − 0.5 sin t: y = 5.5 − 0.5 |H(j)| sin(t + arg H(j)),
+        // H(s) = 150.056 / (s⁴ + 12.6 s³ + 64.19 s² + 154.35 s + 150.056), evaluated by hand
+        // as complex arithmetic at s = j (s² = −1, s³ = −j, s⁴ = 1).
+        let f = paper(-0.5);
+        let (re, im): (f64, f64) = (1.0 - 64.19 + 150.056, -12.6 + 154.35);
+        let mag = 150.056 / (re * re + im * im).sqrt();
+        let arg = -(im / re).atan();
+        let mut z = [5.5, 0.0, 0.0, 0.0];
+        let t_end = 30.0;
+        simulate(&f, &mut z, t_end, 1e-3);
+        let expect = 5.5 - 0.5 * mag * (t_end + arg).sin();
+        assert!((z[0] - expect).abs() < 1e-6, "{} vs {}", z[0], expect);
+    }
+
+    #[test]
+    fn poles_of_the_paper_filter_are_stable() {
+        // The companion form's characteristic polynomial is the denominator; its roots have
+        // negative real parts (Routh–Hurwitz for a quartic s⁴ + b s³ + c s² + d s + e:
+        // all coefficients > 0, bc > d, bcd > d² + b²e).
+        let [_, b, c, d, e] = PAPER_DEN;
+        assert!(b > 0.0 && c > 0.0 && d > 0.0 && e > 0.0);
+        assert!(b * c > d);
+        assert!(b * c * d > d * d + b * b * e);
+        // And the companion form implements exactly that polynomial: for z = e_m the highest
+        // derivative is −a_m.
+        let f = FilterReference::new(
+            &PAPER_DEN,
+            0.0,
+            Sinusoid {
+                offset: 0.0,
+                amplitude: 0.0,
+                frequency: 0.0,
+                phase: 0.0,
+            },
+        );
+        for (m, expect) in [150.056, 154.35, 64.19, 12.6].into_iter().enumerate() {
+            let mut z = [0.0; 4];
+            z[m] = 1.0;
+            let mut row = [0.0; 5];
+            f.output(0.0, &z, &mut row);
+            assert_eq!(row[4], -expect);
+        }
+    }
+}

@@ -1,0 +1,591 @@
+//! The runner: N agents (plant + law each) on a communication model, driven by a reference.
+//!
+//! Order of operations at sample `t_k = k·T` (paper-scenario.md):
+//! 1. every follower has measured `x_i = (y, …, y^(ρ−1))` (plus seeded noise) and `η_i`, and
+//!    broadcasts `(x_i, b(x_i) + g(x_i) u_i(t_{k−1}))` with `u(t_{−1}) = 0`; the leader
+//!    broadcasts `(x_d, y_d^(ρ))`, `y_d^(ρ)` being the filter's right-hand side at `t_k`;
+//! 2. each follower forms `y_ir^(m) = Σ_j a_ij y_j^(m)`, `m = 0..ρ`, through the
+//!    communication model;
+//! 3. each law computes `u_i` ([`ControlLaw::control`]);
+//! 4. observers see the sample (values after `u`, before adaptation);
+//! 5. each law adapts ([`ControlLaw::adapt`]);
+//! 6. plants (with `u_i` held, plus `d_i(t)` at the stage times) and the leader's filter are
+//!    integrated to `t_{k+1}`, and the followers measure again (step 1 of the next sample).
+//!
+//! Steps 2, 3, 5, 6 of one agent touch only that agent's state and the previous broadcasts,
+//! so they run as one pass over blocks of agents, in parallel (rayon) above a size threshold.
+//! The broadcasts live in a ring of `max_delay + 2` slots; the pass of sample k reads slots
+//! `≤ k` and writes slot `k + 1`, so the borrow splits cleanly and the result does not depend
+//! on the thread count. Samples run from k = 0 to k = K inclusive (`t_K` is the horizon);
+//! the last sample computes and records `u` but does not integrate.
+
+use rayon::prelude::*;
+use synctrack_control::{ControlLaw, Observation};
+use synctrack_plant::Plant;
+
+use crate::comm::{CommModel, RingView, gather};
+use crate::error::{Divergence, SimError};
+use crate::integrate::{Integrator, Rhs, Scratch};
+use crate::noise::MeasurementNoise;
+use crate::observe::{BlockOutputs, Observer, Sample};
+use crate::reference::{Reference, ReferenceRhs};
+
+/// An additive input-channel disturbance `d_i(t)` (the plant sees `u_i + d_i(t)`).
+pub trait InputDisturbance: Send + Sync {
+    /// `d` for follower `agent` (0-based) at time `t`.
+    fn value(&self, agent: usize, t: f64) -> f64;
+}
+
+/// No disturbance (compiles to nothing).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoDisturbance;
+
+impl InputDisturbance for NoDisturbance {
+    #[inline(always)]
+    fn value(&self, _agent: usize, _t: f64) -> f64 {
+        0.0
+    }
+}
+
+/// What a follower uses as its reference `(y_r, …, y_r^(ρ))`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ReferenceSource {
+    /// The weighted average of its neighbours' broadcasts (the paper's law).
+    #[default]
+    Neighbours,
+    /// The leader's own broadcast (the full-information baseline).
+    Leader,
+}
+
+/// Validated run settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunConfig {
+    /// Sample period T (s), > 0.
+    pub sample_period: f64,
+    /// Index K of the last sample (`t_K = K·T` is the horizon).
+    pub last_sample: u64,
+    /// Integration over one period.
+    pub integrator: Integrator,
+    /// Neighbour averages or the leader itself.
+    pub reference_source: ReferenceSource,
+    /// Seeded measurement noise on `x_i`, if any.
+    pub noise: Option<MeasurementNoise>,
+    /// Agents per parallel block.
+    pub chunk_size: usize,
+    /// Below this many followers everything runs on the calling thread.
+    pub parallel_min_agents: usize,
+}
+
+impl RunConfig {
+    /// Paper-like defaults: RK4 with one substep, neighbour averages, no noise, blocks of 256
+    /// agents, parallel from 1024 followers.
+    pub fn new(sample_period: f64, last_sample: u64) -> Self {
+        Self {
+            sample_period,
+            last_sample,
+            integrator: Integrator::default(),
+            reference_source: ReferenceSource::Neighbours,
+            noise: None,
+            chunk_size: 256,
+            parallel_min_agents: 1024,
+        }
+    }
+}
+
+/// The followers: one plant, one law and one initial state each.
+#[derive(Debug, Clone)]
+pub struct Team<P, L> {
+    /// Plants (each may carry its own perturbed parameters).
+    pub plants: Vec<P>,
+    /// Control laws.
+    pub laws: Vec<L>,
+    /// Initial physical states.
+    pub initial_states: Vec<Vec<f64>>,
+}
+
+/// Counts of a finished (or stopped) run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunStats {
+    /// Samples at which inputs were computed.
+    pub control_steps: u64,
+    /// Agent-periods integrated.
+    pub agent_steps: u64,
+    /// Time of the last sample computed (s).
+    pub t_final: f64,
+}
+
+struct Block<L> {
+    start: usize,
+    len: usize,
+    laws: Vec<L>,
+    x: Vec<f64>,
+    held: Vec<Vec<f64>>,
+    scratch: Scratch,
+    yr: Vec<f64>,
+    failure: Option<(usize, String)>,
+}
+
+/// Plant `i` with its input held at `u` plus the disturbance.
+struct Driven<'a, P, D> {
+    plant: &'a P,
+    dist: &'a D,
+    agent: usize,
+    u: f64,
+}
+
+impl<P: Plant, D: InputDisturbance> Rhs for Driven<'_, P, D> {
+    #[inline(always)]
+    fn eval(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.plant
+            .rhs(x, self.u + self.dist.value(self.agent, t), dx);
+    }
+}
+
+struct Dims {
+    followers: usize,
+    n: usize,
+    rho: usize,
+    ne: usize,
+    rl: usize,
+}
+
+/// The multi-agent runner, generic over the plant, the law and the disturbance (the hot
+/// path is monomorphised; only the reference and the observers are `dyn`, once per sample).
+pub struct Runner<P, L, D = NoDisturbance> {
+    plants: Vec<P>,
+    blocks: Vec<Block<L>>,
+    outs: Vec<BlockOutputs>,
+    chunk: usize,
+    reference: Box<dyn Reference>,
+    ref_state: Vec<f64>,
+    ref_scratch: Scratch,
+    comm: CommModel,
+    dist: D,
+    cfg: RunConfig,
+    ring: Vec<f64>,
+    depth: usize,
+    dims: Dims,
+    stats: RunStats,
+}
+
+impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
+    /// Assemble a run; checks that the dimensions agree.
+    pub fn new(
+        team: Team<P, L>,
+        reference: Box<dyn Reference>,
+        reference_state: Vec<f64>,
+        comm: CommModel,
+        dist: D,
+        cfg: RunConfig,
+    ) -> Result<Self, SimError> {
+        let followers = team.plants.len();
+        let bad = |m: String| Err(SimError::Setup(m));
+        if followers == 0 {
+            return bad("no followers".into());
+        }
+        if team.laws.len() != followers
+            || team.initial_states.len() != followers
+            || comm.followers() != followers
+        {
+            return bad(format!(
+                "{} plants, {} laws, {} initial states, {} followers in the graph",
+                followers,
+                team.laws.len(),
+                team.initial_states.len(),
+                comm.followers()
+            ));
+        }
+        let (n, rho, ne) = (
+            team.plants[0].state_dim(),
+            team.plants[0].relative_degree(),
+            team.plants[0].internal_dim(),
+        );
+        for (i, p) in team.plants.iter().enumerate() {
+            if (p.state_dim(), p.relative_degree(), p.internal_dim()) != (n, rho, ne) {
+                return bad(format!("plant {} has other dimensions than plant 1", i + 1));
+            }
+            if team.initial_states[i].len() != n {
+                return bad(format!(
+                    "initial state {} has {} entries, not {n}",
+                    i + 1,
+                    team.initial_states[i].len()
+                ));
+            }
+            if team.laws[i].relative_degree() != rho {
+                return bad(format!(
+                    "law {} is for relative degree {}, plant has {rho}",
+                    i + 1,
+                    team.laws[i].relative_degree()
+                ));
+            }
+        }
+        if reference.order() != rho || reference.state_dim() != reference_state.len() {
+            return bad("reference order or state length does not match".into());
+        }
+        if let Some(noise) = &cfg.noise
+            && noise.std.len() != rho
+        {
+            return bad("measurement noise needs one standard deviation per derivative".into());
+        }
+        if cfg.sample_period.is_nan() || cfg.sample_period <= 0.0 || cfg.chunk_size == 0 {
+            return bad("sample period and chunk size must be positive".into());
+        }
+        let chunk = if followers < cfg.parallel_min_agents {
+            followers
+        } else {
+            cfg.chunk_size
+        };
+        let rl = rho + 1;
+        let mut blocks = Vec::new();
+        let mut outs = Vec::new();
+        let mut laws = team.laws.into_iter();
+        for start in (0..followers).step_by(chunk) {
+            let len = chunk.min(followers - start);
+            let mut x = Vec::with_capacity(len * n);
+            team.initial_states[start..start + len]
+                .iter()
+                .for_each(|s| x.extend_from_slice(s));
+            let held = comm
+                .phases()
+                .iter()
+                .map(|p| {
+                    let o = p.topology.offsets();
+                    vec![0.0; (o[start + len] - o[start]) * rl]
+                })
+                .collect();
+            blocks.push(Block {
+                start,
+                len,
+                laws: laws.by_ref().take(len).collect(),
+                x,
+                held,
+                scratch: Scratch::new(n),
+                yr: vec![0.0; rl],
+                failure: None,
+            });
+            outs.push(BlockOutputs::new(start, len, ne));
+        }
+        let depth = comm.max_delay() as usize + 2;
+        let ring = vec![0.0; depth * (followers + 1) * rl];
+        let ref_scratch = Scratch::new(reference_state.len());
+        Ok(Self {
+            plants: team.plants,
+            blocks,
+            outs,
+            chunk,
+            reference,
+            ref_state: reference_state,
+            ref_scratch,
+            comm,
+            dist,
+            cfg,
+            ring,
+            depth,
+            dims: Dims {
+                followers,
+                n,
+                rho,
+                ne,
+                rl,
+            },
+            stats: RunStats {
+                control_steps: 0,
+                agent_steps: 0,
+                t_final: 0.0,
+            },
+        })
+    }
+
+    /// Number of followers.
+    pub fn followers(&self) -> usize {
+        self.dims.followers
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &RunConfig {
+        &self.cfg
+    }
+
+    /// Counts so far (after [`Runner::run`] returns, also when it returned an error).
+    pub fn stats(&self) -> RunStats {
+        self.stats
+    }
+
+    fn slot_len(&self) -> usize {
+        (self.dims.followers + 1) * self.dims.rl
+    }
+
+    fn write_leader(&mut self, k: u64) {
+        let t = k as f64 * self.cfg.sample_period;
+        let off = (k % self.depth as u64) as usize * self.slot_len();
+        let rl = self.dims.rl;
+        self.reference
+            .output(t, &self.ref_state, &mut self.ring[off..off + rl]);
+    }
+
+    /// Measure every follower at t_0 (u(t_{−1}) = 0) into ring slot 0.
+    fn measure_initial(&mut self) -> Option<Divergence> {
+        let Dims { n, rho, ne, rl, .. } = self.dims;
+        for (b, o) in self.blocks.iter().zip(self.outs.iter_mut()) {
+            for j in 0..b.len {
+                let gi = b.start + j;
+                let x = &b.x[j * n..(j + 1) * n];
+                let row = &mut self.ring[(gi + 1) * rl..(gi + 2) * rl];
+                o.y[0][j] = measure(
+                    &self.plants[gi],
+                    x,
+                    0.0,
+                    rho,
+                    row,
+                    &mut o.eta[0][j * ne..(j + 1) * ne],
+                );
+                if let Some(noise) = &self.cfg.noise {
+                    noise.apply(gi, 0, &mut row[..rho]);
+                }
+                if let Some(reason) = check(&self.plants[gi], x, row) {
+                    return Some(Divergence {
+                        t: 0.0,
+                        k: 0,
+                        agent: gi + 1,
+                        reason,
+                    });
+                }
+            }
+        }
+        None
+    }
+
+    /// Run to the horizon, calling every observer once per sample. On divergence the error
+    /// names the time and agent; the observers keep what they saw up to the last good sample.
+    /// A runner runs once: its state is consumed by the run.
+    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<RunStats, SimError> {
+        let dt = self.cfg.sample_period;
+        if let Some(d) = self.measure_initial() {
+            return Err(SimError::Diverged(d));
+        }
+        self.write_leader(0);
+        let mut phase = 0;
+        let mut leader = vec![0.0; self.dims.rl];
+        for k in 0..=self.cfg.last_sample {
+            let phases = self.comm.phases();
+            while phase + 1 < phases.len() && phases[phase + 1].start <= k {
+                phase += 1;
+            }
+            let t = k as f64 * dt;
+            let last = k == self.cfg.last_sample;
+            self.pass(k, t, phase, last);
+            let off = (k % self.depth as u64) as usize * self.slot_len();
+            leader.copy_from_slice(&self.ring[off..off + self.dims.rl]);
+            self.stats.control_steps += 1;
+            self.stats.t_final = t;
+            let sample = Sample {
+                k,
+                t,
+                leader: &leader,
+                phase,
+                blocks: &self.outs,
+                chunk: self.chunk,
+                followers: self.dims.followers,
+            };
+            for o in observers.iter_mut() {
+                o.observe(&sample);
+            }
+            if last {
+                break;
+            }
+            self.stats.agent_steps += self.dims.followers as u64;
+            if let Some((agent, reason)) = self.blocks.iter().find_map(|b| b.failure.clone()) {
+                let k1 = k + 1;
+                return Err(SimError::Diverged(Divergence {
+                    t: k1 as f64 * dt,
+                    k: k1,
+                    agent: agent + 1,
+                    reason,
+                }));
+            }
+            let rs = ReferenceRhs(self.reference.as_ref());
+            self.cfg
+                .integrator
+                .advance(&rs, t, dt, &mut self.ref_state, &mut self.ref_scratch)
+                .map_err(|reason| SimError::Integrator {
+                    t,
+                    agent: 0,
+                    reason,
+                })?;
+            self.write_leader(k + 1);
+        }
+        Ok(self.stats)
+    }
+
+    fn pass(&mut self, k: u64, t: f64, phase: usize, last: bool) {
+        let slot_len = self.slot_len();
+        let w = ((k + 1) % self.depth as u64) as usize;
+        let (before, rest) = self.ring.split_at_mut(w * slot_len);
+        let (write, after) = rest.split_at_mut(slot_len);
+        let view = RingView {
+            before,
+            after,
+            write_slot: w,
+            depth: self.depth,
+            slot_len,
+            row_len: self.dims.rl,
+        };
+        let ctx = Ctx {
+            plants: &self.plants,
+            comm: &self.comm,
+            dist: &self.dist,
+            cfg: &self.cfg,
+            view,
+            phase,
+            k,
+            t,
+            last,
+            dims: &self.dims,
+        };
+        let rows = &mut write[self.dims.rl..];
+        let parallel = self.blocks.len() > 1;
+        let stride = self.chunk * self.dims.rl;
+        if parallel {
+            self.blocks
+                .par_iter_mut()
+                .zip(self.outs.par_iter_mut())
+                .zip(rows.par_chunks_mut(stride))
+                .for_each(|((b, o), w)| step_block(&ctx, b, o, w));
+        } else {
+            for ((b, o), w) in self
+                .blocks
+                .iter_mut()
+                .zip(self.outs.iter_mut())
+                .zip(rows.chunks_mut(stride))
+            {
+                step_block(&ctx, b, o, w);
+            }
+        }
+    }
+}
+
+struct Ctx<'a, P, D> {
+    plants: &'a [P],
+    comm: &'a CommModel,
+    dist: &'a D,
+    cfg: &'a RunConfig,
+    view: RingView<'a>,
+    phase: usize,
+    k: u64,
+    t: f64,
+    last: bool,
+    dims: &'a Dims,
+}
+
+/// Measure plant `x` with last input `u_prev` into a broadcast row; returns y.
+#[inline]
+fn measure<P: Plant>(
+    plant: &P,
+    x: &[f64],
+    u_prev: f64,
+    rho: usize,
+    row: &mut [f64],
+    eta: &mut [f64],
+) -> f64 {
+    plant.output_derivatives(x, &mut row[..rho]);
+    let (b, g) = plant.normal_form(x);
+    row[rho] = b + g * u_prev;
+    plant.internal_state(x, eta);
+    row[0]
+}
+
+/// The plant's envelope (non-finite entries included), then the broadcast row's finiteness.
+#[inline]
+fn check<P: Plant>(plant: &P, x: &[f64], row: &[f64]) -> Option<String> {
+    if let Some(v) = plant.envelope_violation(x) {
+        return Some(v.to_string());
+    }
+    row.iter()
+        .position(|v| !v.is_finite())
+        .map(|m| format!("output derivative y^({m}) is {}", row[m]))
+}
+
+fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
+    ctx: &Ctx<'_, P, D>,
+    b: &mut Block<L>,
+    o: &mut BlockOutputs,
+    wrows: &mut [f64],
+) {
+    let Dims { n, rho, ne, rl, .. } = *ctx.dims;
+    let parity = (ctx.k % 2) as usize;
+    let [y0, y1] = &mut o.y;
+    let (_, y_next) = if parity == 0 { (&*y0, y1) } else { (&*y1, y0) };
+    let [e0, e1] = &mut o.eta;
+    let (eta_cur, eta_next) = if parity == 0 { (&*e0, e1) } else { (&*e1, e0) };
+    let topo = &ctx.comm.phases()[ctx.phase].topology;
+    let base = topo.offsets()[b.start];
+    for j in 0..b.len {
+        let gi = b.start + j;
+        match ctx.cfg.reference_source {
+            ReferenceSource::Neighbours => {
+                let lo = (topo.offsets()[gi] - base) * rl;
+                let hi = (topo.offsets()[gi + 1] - base) * rl;
+                gather(
+                    ctx.comm,
+                    ctx.phase,
+                    gi,
+                    ctx.k,
+                    &ctx.view,
+                    &mut b.held[ctx.phase][lo..hi],
+                    &mut b.yr,
+                );
+            }
+            ReferenceSource::Leader => b.yr.copy_from_slice(ctx.view.row(ctx.k, 0)),
+        }
+        let row = ctx.view.row(ctx.k, gi + 1);
+        let obs = Observation {
+            t: ctx.t,
+            x: &row[..rho],
+            eta: &eta_cur[j * ne..(j + 1) * ne],
+            reference: &b.yr,
+        };
+        let out = b.laws[j].control(&obs);
+        o.u[j] = out.u;
+        o.s[j] = out.s;
+        o.theta_norm[j] = out.theta_norm;
+        o.phi_hat[j] = out.phi_hat;
+        o.saturated[j] = out.saturated;
+        if ctx.last {
+            continue;
+        }
+        b.laws[j].adapt(ctx.cfg.sample_period);
+        let x = &mut b.x[j * n..(j + 1) * n];
+        let plant = &ctx.plants[gi];
+        let sys = Driven {
+            plant,
+            dist: ctx.dist,
+            agent: gi,
+            u: out.u,
+        };
+        if let Err(e) =
+            ctx.cfg
+                .integrator
+                .advance(&sys, ctx.t, ctx.cfg.sample_period, x, &mut b.scratch)
+        {
+            b.failure.get_or_insert((gi, format!("integrator: {e}")));
+            continue;
+        }
+        let wrow = &mut wrows[j * rl..(j + 1) * rl];
+        y_next[j] = measure(
+            plant,
+            x,
+            out.u,
+            rho,
+            wrow,
+            &mut eta_next[j * ne..(j + 1) * ne],
+        );
+        if let Some(noise) = &ctx.cfg.noise {
+            noise.apply(gi, ctx.k + 1, &mut wrow[..rho]);
+        }
+        if b.failure.is_none()
+            && let Some(reason) = check(plant, x, wrow)
+        {
+            b.failure = Some((gi, reason));
+        }
+    }
+}

@@ -1,0 +1,45 @@
+//! The same scenario gives bit-identical results whatever the thread count: each agent's
+//! work in a pass reads only the previous broadcasts, noise and loss are pure functions of
+//! (seed, agent or link, sample), and reductions run in agent order.
+
+mod common;
+
+use common::*;
+use synctrack_sim::RunConfig;
+use synctrack_sim::comm::{CommModel, PacketLoss};
+use synctrack_sim::noise::MeasurementNoise;
+
+fn run_with_threads(threads: usize, chunk: usize) -> Vec<u64> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let n = 1500;
+        let mut topo = random_graph(n, 17);
+        topo.set_link_delay(0, 1, 2);
+        let comm = CommModel::ideal(topo).with_loss(PacketLoss {
+            probability: 0.2,
+            seed: 5,
+        });
+        let mut cfg = RunConfig::new(0.01, 60);
+        cfg.noise = Some(MeasurementNoise {
+            seed: 8,
+            std: vec![1e-3, 1e-2],
+        });
+        cfg.chunk_size = chunk;
+        cfg.parallel_min_agents = 64;
+        let (trace, res) = run_recorded(double_integrator_team(n, None), comm, cfg);
+        res.unwrap();
+        assert_eq!(trace.len(), 61);
+        bits(&trace)
+    })
+}
+
+#[test]
+fn traces_are_identical_for_one_two_and_three_threads_and_any_block_size() {
+    let one = run_with_threads(1, 256);
+    assert!(one == run_with_threads(2, 256), "2 threads differ");
+    assert!(one == run_with_threads(3, 256), "3 threads differ");
+    assert!(one == run_with_threads(2, 100), "block size 100 differs");
+}

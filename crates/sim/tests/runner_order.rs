@@ -1,0 +1,91 @@
+//! The order of operations within a sample (paper-scenario.md), checked on a two-agent
+//! chain of double integrators computed by hand: follower 1 hears the leader, follower 2
+//! hears follower 1. RK4 is exact here (the state is a polynomial of degree 2 in time).
+
+mod common;
+
+use common::*;
+use synctrack_sim::RunConfig;
+use synctrack_sim::comm::CommModel;
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-12
+}
+
+#[test]
+fn first_samples_match_the_hand_computation() {
+    let logs = [new_log(), new_log()];
+    let team = double_integrator_team(2, Some(&logs));
+    let (trace, res) = run_recorded(
+        team,
+        CommModel::ideal(chain_graph(2)),
+        RunConfig::new(0.1, 3),
+    );
+    res.unwrap();
+    let l1 = logs[0].lock().unwrap().clone();
+    let l2 = logs[1].lock().unwrap().clone();
+    // k = 0: follower 1 sees the leader (1.0, 0.5, 0.2) and x = (0, 0):
+    // u1 = 0.2 + 4·1.0 + 4·0.5 = 6.2.
+    assert_eq!(l1[0].reference, vec![1.0, 0.5, 0.2]);
+    assert!(close(l1[0].u, 6.2));
+    // Follower 2 sees follower 1's broadcast (0, 0, b + g·u(t_{−1}) = 0) and x = (0.1, −0.05):
+    // u2 = 0 + 4·(−0.1) + 4·(0.05) = −0.2.
+    assert_eq!(l2[0].reference, vec![0.0, 0.0, 0.0]);
+    assert!(close(l2[0].u, -0.2));
+    // k = 1 (t = 0.1): x1 = (6.2·0.01/2, 6.2·0.1) = (0.031, 0.62); its broadcast y'' is
+    // b + g·u1(t_0) = 6.2.
+    let r = &l2[1].reference;
+    assert!(
+        close(r[0], 0.031) && close(r[1], 0.62) && close(r[2], 6.2),
+        "{r:?}"
+    );
+    // x2 = (0.1 − 0.005 − 0.001, −0.05 − 0.02) = (0.094, −0.07);
+    // u2 = 6.2 + 4·(0.031 − 0.094) + 4·(0.62 + 0.07) = 8.708.
+    assert!(close(l2[1].x[0], 0.094) && close(l2[1].x[1], -0.07));
+    assert!(close(l2[1].u, 8.708));
+    // Follower 1 sees the leader at t = 0.1: (1.051, 0.52, 0.2); u1 = 0.2 + 4.08 − 0.4 = 3.88.
+    let r = &l1[1].reference;
+    assert!(
+        close(r[0], 1.051) && close(r[1], 0.52) && close(r[2], 0.2),
+        "{r:?}"
+    );
+    assert!(close(l1[1].u, 3.88));
+    // The trace records u after it is computed and before adaptation: the fixture reports
+    // the number of adapt calls so far as theta_norm, which is k at sample k.
+    assert_eq!(trace.agents[1].theta_norm, vec![0.0, 1.0, 2.0, 3.0]);
+    assert!(close(trace.agents[1].u[1], 8.708));
+    assert!(close(trace.y_d[1], 1.051) && close(trace.agents[0].y[1], 0.031));
+}
+
+#[test]
+fn sample_times_are_k_times_t_not_accumulated() {
+    let team = double_integrator_team(1, None);
+    let (trace, res) = run_recorded(
+        team,
+        CommModel::ideal(chain_graph(1)),
+        RunConfig::new(0.1, 1000),
+    );
+    assert_eq!(res.unwrap().t_final, 1000.0 * 0.1);
+    assert_eq!(trace.len(), 1001, "samples k = 0..=K are recorded");
+    for (k, &t) in trace.t.iter().enumerate() {
+        assert_eq!(t, k as f64 * 0.1);
+    }
+    // Accumulating t += 0.1 drifts away from k·0.1 (so the test can tell the two apart).
+    let mut acc = 0.0;
+    (0..1000).for_each(|_| acc += 0.1);
+    assert_ne!(acc, 1000.0 * 0.1);
+}
+
+#[test]
+fn the_full_information_source_gives_every_follower_the_leader() {
+    let logs = [new_log(), new_log()];
+    let team = double_integrator_team(2, Some(&logs));
+    let mut cfg = RunConfig::new(0.1, 2);
+    cfg.reference_source = synctrack_sim::ReferenceSource::Leader;
+    run_recorded(team, CommModel::ideal(chain_graph(2)), cfg)
+        .1
+        .unwrap();
+    let l2 = logs[1].lock().unwrap();
+    assert_eq!(l2[0].reference, vec![1.0, 0.5, 0.2]);
+    assert!(close(l2[1].reference[0], 1.051));
+}

@@ -1,6 +1,9 @@
 //! Project tasks, run as `cargo xtask <task>` (alias in `.cargo/config.toml`, rust-analyzer style:
 //! one module per task, a quick variant of each run by a `#[test]` so CI exercises it).
 
+mod bench;
+mod reproduce;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -22,19 +25,55 @@ enum Task {
         /// Output folder.
         #[arg(long, default_value = "target/reproduce")]
         out: PathBuf,
-        /// Short horizon (for tests and CI).
+        /// Short horizon (for tests and CI); does not refresh `docs/`.
         #[arg(long)]
         quick: bool,
+        /// Cargo profile the `synctrack` binary is built with. The task runs in release; the
+        /// CI test passes `dev` to reuse the binary `cargo test` has already built.
+        #[arg(long, default_value = "release", hide = true)]
+        cli_profile: String,
+    },
+    /// The performance table of docs/performance.md: paper wall time, per-agent-step cost
+    /// against N, 2-thread efficiency, bare basis cost (criterion), numpy peer.
+    Bench {
+        /// Scratch folder for the runs and bench.md.
+        #[arg(long, default_value = "target/bench")]
+        out: PathBuf,
+        /// Fewer repetitions and shorter runs.
+        #[arg(long)]
+        quick: bool,
+        /// Reuse the last criterion estimate of the basis instead of running the bench.
+        #[arg(long)]
+        no_criterion: bool,
+        /// Cargo profile of the `synctrack` binary.
+        #[arg(long, default_value = "release", hide = true)]
+        cli_profile: String,
     },
 }
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.task {
-        Task::ReproducePaper { out, quick } => {
-            let _ = (out, quick);
-            bail!("reproduce-paper: not built yet")
-        }
+        Task::ReproducePaper {
+            out,
+            quick,
+            cli_profile,
+        } => reproduce::reproduce(&reproduce::Options {
+            out,
+            quick,
+            cli_profile,
+        }),
+        Task::Bench {
+            out,
+            quick,
+            no_criterion,
+            cli_profile,
+        } => bench::bench(&bench::Options {
+            out,
+            quick,
+            no_criterion,
+            cli_profile,
+        }),
     }
 }
 
@@ -46,21 +85,29 @@ pub fn workspace_root() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("."))
 }
 
-/// Build the `synctrack` binary in release mode (even when xtask itself is a debug build) and
-/// return its path.
-pub fn build_release_cli() -> Result<PathBuf> {
+/// Build the `synctrack` binary with the cargo profile `profile` (`release` for every task,
+/// even when xtask itself is a debug build) and return its path.
+pub fn build_cli(profile: &str) -> Result<PathBuf> {
     let root = workspace_root();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(cargo)
-        .args(["build", "--release", "--quiet", "-p", "synctrack-cli"])
+        .args([
+            "build",
+            "--quiet",
+            "--profile",
+            profile,
+            "-p",
+            "synctrack-cli",
+        ])
         .current_dir(&root)
         .status()
-        .context("running cargo build --release")?;
+        .context("running cargo build")?;
     if !status.success() {
-        bail!("cargo build --release -p synctrack-cli failed");
+        bail!("cargo build --profile {profile} -p synctrack-cli failed");
     }
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
-    Ok(target.join("release").join("synctrack"))
+    let dir = if profile == "dev" { "debug" } else { profile };
+    Ok(target.join(dir).join("synctrack"))
 }

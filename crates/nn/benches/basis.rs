@@ -40,6 +40,21 @@ fn bench_basis(c: &mut Criterion) {
     group.bench_function("n10_l40_evaluate_theta_dot_psi", |b| {
         b.iter(|| black_box(nn.evaluate(black_box(&theta), black_box(&z), &mut psi)))
     });
+    // The irreducible work of one agent-step of the paper law: the basis at Z, then the
+    // θ̂ update θ̂ ← θ̂ + T γ₂ (ψ s − σ₂ θ̂) (the control needs θ̂ᵀψ, which this update's pass
+    // could fold in). `cargo xtask bench` divides the runner's per-agent-step cost by this.
+    let mut theta_mut = theta.clone();
+    let (t, gamma2, sigma2, s) = (1e-3, 100.0, 0.01, 0.05);
+    let (a, b) = (1.0 - t * gamma2 * sigma2, t * gamma2 * s);
+    group.bench_function("n10_l40_basis_and_theta_update", |bch| {
+        bch.iter(|| {
+            nn.basis(black_box(&z), &mut psi);
+            for (th, p) in theta_mut.iter_mut().zip(&psi) {
+                *th = a * *th + b * p;
+            }
+            black_box(&theta_mut);
+        })
+    });
     let mut grad = vec![0.0; 400];
     group.bench_function("n10_l40_with_gradient", |b| {
         b.iter(|| {

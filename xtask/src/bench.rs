@@ -1,0 +1,343 @@
+//! `cargo xtask bench [--quick] [--no-criterion]`: the performance table of
+//! `docs/performance.md`, measured in one go with the release `synctrack` binary.
+//!
+//! Rows:
+//! - the paper scenario as a whole process (parse, simulate, write trace.csv and
+//!   summary.json), median of several runs, and its real-time factor;
+//! - the per-agent-step cost of the runner for N = 6, 100, 10⁴, 10⁵ followers on one thread
+//!   (random sparse digraphs with mean in-degree 3, the swarm scenario's team), and on two
+//!   threads for the large teams, with the parallel efficiency and a check that one and two
+//!   threads give byte-identical outputs;
+//! - the bare cost of the basis evaluation plus the θ̂ update from the criterion bench
+//!   `rbf_basis/n10_l40_basis_and_theta_update` (its `estimates.json`), and the ratio;
+//! - the same paper algorithm in plain numpy (`xtask/peer/paper_numpy.py`), when numpy is
+//!   installed.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use serde_json::{Value, json};
+
+use crate::{build_cli, workspace_root};
+
+/// Options of the task.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Output folder (scratch runs and `bench.md`).
+    pub out: PathBuf,
+    /// Fewer repetitions and shorter runs (a smoke check of the task itself).
+    pub quick: bool,
+    /// Skip the criterion bench of the basis (use an earlier `estimates.json` if present).
+    pub no_criterion: bool,
+    /// Cargo profile of the `synctrack` binary.
+    pub cli_profile: String,
+}
+
+struct Run {
+    wall_s: f64,
+    summary: Value,
+    dir: PathBuf,
+}
+
+fn run(bin: &Path, scenario: &Value, dir: &Path, threads: Option<usize>) -> Result<Run> {
+    if dir.exists() {
+        std::fs::remove_dir_all(dir)?;
+    }
+    let file = dir.with_extension("json");
+    std::fs::write(&file, serde_json::to_string_pretty(scenario)?)?;
+    let mut cmd = Command::new(bin);
+    cmd.arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir)
+        .arg("--quiet");
+    if let Some(n) = threads {
+        cmd.env("RAYON_NUM_THREADS", n.to_string());
+    }
+    let start = Instant::now();
+    let output = cmd
+        .output()
+        .with_context(|| format!("running {}", bin.display()))?;
+    let wall_s = start.elapsed().as_secs_f64();
+    if !output.status.success() {
+        bail!(
+            "`synctrack run {}` failed: {}",
+            file.display(),
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let summary: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json"))?)?;
+    Ok(Run {
+        wall_s,
+        summary,
+        dir: dir.to_path_buf(),
+    })
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn steps_per_s(r: &Run) -> f64 {
+    r.summary["performance"]["agent_steps_per_s"]
+        .as_f64()
+        .unwrap_or(f64::NAN)
+}
+
+/// The summary without its `performance` block and the trace, for the determinism check.
+fn outputs_equal(a: &Run, b: &Run) -> Result<bool> {
+    let strip = |v: &Value| {
+        let mut v = v.clone();
+        if let Value::Object(m) = &mut v {
+            m.remove("performance");
+        }
+        v
+    };
+    let ta = std::fs::read(a.dir.join("trace.csv"))?;
+    let tb = std::fs::read(b.dir.join("trace.csv"))?;
+    Ok(strip(&a.summary) == strip(&b.summary) && ta == tb)
+}
+
+/// A team of `n` followers: the swarm scenario with its graph size, horizon and recorded
+/// agents changed.
+fn team_scenario(swarm: &Value, n: usize, samples: usize) -> Value {
+    let mut s = swarm.clone();
+    let period = s["sample_period"].as_f64().unwrap_or(1e-3);
+    s["name"] = json!(format!("bench-n{n}"));
+    s["graph"]["generator"]["followers"] = json!(n);
+    s["horizon"] = json!(samples as f64 * period);
+    s["metrics"]["after"] = json!(0.0);
+    let agents: Vec<usize> = [1, 2, 10, 100, 1000, 10_000]
+        .into_iter()
+        .filter(|&i| i <= n)
+        .collect();
+    s["record"]["agents"] = json!(agents);
+    s
+}
+
+/// Median time (ns) of a criterion bench, from `target/criterion/<id>/new/estimates.json`.
+fn criterion_median_ns(root: &Path, id: &str) -> Option<f64> {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let path = target.join("criterion").join(id).join("new/estimates.json");
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+    v["median"]["point_estimate"].as_f64()
+}
+
+/// Run the numpy peer; `None` when python3 or numpy is missing.
+fn numpy_peer(root: &Path, horizon: f64) -> Option<f64> {
+    let out = Command::new("python3")
+        .arg(root.join("xtask/peer/paper_numpy.py"))
+        .arg("--horizon")
+        .arg(horizon.to_string())
+        .output()
+        .ok()?;
+    if !out.status.success() {
+        return None;
+    }
+    // the peer prints its timing line on stderr
+    let text = format!(
+        "{} {}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    text.split_whitespace()
+        .find_map(|w| w.strip_prefix("wall_s="))
+        .and_then(|w| w.parse().ok())
+}
+
+/// Run the task.
+pub fn bench(opts: &Options) -> Result<()> {
+    let root = workspace_root();
+    let bin = build_cli(&opts.cli_profile)?;
+    let out = if opts.out.is_absolute() {
+        opts.out.clone()
+    } else {
+        root.join(&opts.out)
+    };
+    std::fs::create_dir_all(&out)?;
+    let read = |name: &str| -> Result<Value> {
+        let p = root.join("scenarios").join(name);
+        Ok(serde_json::from_str(
+            &std::fs::read_to_string(&p).with_context(|| p.display().to_string())?,
+        )?)
+    };
+    let paper = read("paper.json")?;
+    let swarm = read("swarm-10k.json")?;
+    let mut table = String::new();
+    let mut notes = String::new();
+    let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let _ = writeln!(table, "| quantity | value |\n|---|---|");
+
+    // 1. The paper scenario, whole process.
+    let reps = if opts.quick { 1 } else { 7 };
+    let horizon = paper["horizon"].as_f64().unwrap_or(f64::NAN);
+    let mut walls = Vec::new();
+    let mut inproc = Vec::new();
+    for k in 0..reps {
+        let r = run(&bin, &paper, &out.join(format!("paper-{k}")), None)?;
+        walls.push(r.wall_s);
+        inproc.push(
+            r.summary["performance"]["wall_s"]
+                .as_f64()
+                .unwrap_or(f64::NAN),
+        );
+    }
+    let paper_wall = median(walls.clone());
+    let paper_steps = 6.0 * horizon / paper["sample_period"].as_f64().unwrap_or(1e-3);
+    let _ = writeln!(
+        table,
+        "| paper scenario, whole process (6 agents, {horizon} s, 1 kHz, l = 40; median of {reps}) | {:.1} ms (min {:.1}, max {:.1}) |",
+        1e3 * paper_wall,
+        1e3 * walls.iter().copied().fold(f64::INFINITY, f64::min),
+        1e3 * walls.iter().copied().fold(0.0, f64::max)
+    );
+    let _ = writeln!(
+        table,
+        "| paper scenario, simulation loop only (median) | {:.1} ms |",
+        1e3 * median(inproc.clone())
+    );
+    let _ = writeln!(
+        table,
+        "| paper real-time factor (whole process) | {:.0}× |",
+        horizon / paper_wall
+    );
+
+    // 2. Per-agent-step cost against N, one thread; two threads for the large teams.
+    let budget = if opts.quick { 2e6 } else { 2e7 };
+    let mut one_thread = Vec::new();
+    for n in [6usize, 100, 10_000, 100_000] {
+        let samples = ((budget / n as f64) as usize).clamp(50, 40_000);
+        let s = team_scenario(&swarm, n, samples);
+        let r = run(&bin, &s, &out.join(format!("n{n}-t1")), Some(1))?;
+        let rate = steps_per_s(&r);
+        one_thread.push((n, 1e9 / rate));
+        let _ = writeln!(
+            table,
+            "| runner, N = {n}, 1 thread ({samples} samples) | {:.1} ns per agent-step ({:.2e} agent-steps/s) |",
+            1e9 / rate,
+            rate
+        );
+        if n >= 10_000 && cpus >= 2 {
+            let r2 = run(&bin, &s, &out.join(format!("n{n}-t2")), Some(2))?;
+            let rate2 = steps_per_s(&r2);
+            let same = outputs_equal(&r, &r2)?;
+            let _ = writeln!(
+                table,
+                "| runner, N = {n}, 2 threads | {:.1} ns per agent-step; parallel efficiency {:.0} %; outputs identical to 1 thread: {} |",
+                1e9 / rate2,
+                100.0 * rate2 / rate / 2.0,
+                if same { "yes" } else { "**no**" }
+            );
+            if !same {
+                let _ = writeln!(
+                    notes,
+                    "- N = {n}: one and two threads gave different outputs"
+                );
+            }
+        }
+    }
+    let costs: Vec<f64> = one_thread.iter().map(|(_, c)| *c).collect();
+    let flat = costs.iter().copied().fold(0.0, f64::max)
+        / costs.iter().copied().fold(f64::INFINITY, f64::min);
+    let _ = writeln!(
+        table,
+        "| per-agent-step cost, max/min over N = 6 … 10⁵ (1 thread) | {flat:.2}× |"
+    );
+
+    // 3. The bare cost: basis + θ̂ update (criterion).
+    let id = "rbf_basis/n10_l40_basis_and_theta_update";
+    if !opts.no_criterion {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let status = Command::new(cargo)
+            .args([
+                "bench",
+                "-q",
+                "-p",
+                "synctrack-nn",
+                "--bench",
+                "basis",
+                "--",
+                "--noplot",
+                id,
+            ])
+            .current_dir(&root)
+            .status()?;
+        if !status.success() {
+            bail!("cargo bench -p synctrack-nn failed");
+        }
+    }
+    match criterion_median_ns(&root, id) {
+        Some(bare) => {
+            let _ = writeln!(
+                table,
+                "| bare basis + θ̂ update, n = 10, l = 40 (criterion median) | {bare:.1} ns |"
+            );
+            let paper_ns = 1e9 * median(inproc) / paper_steps;
+            let _ = writeln!(
+                table,
+                "| paper loop per agent-step / bare cost | {paper_ns:.1} ns / {bare:.1} ns = {:.2}× |",
+                paper_ns / bare
+            );
+            for (n, c) in &one_thread {
+                let _ = writeln!(
+                    table,
+                    "| runner N = {n} per agent-step / bare cost | {:.2}× |",
+                    c / bare
+                );
+            }
+        }
+        None => {
+            let _ = writeln!(
+                notes,
+                "- no criterion estimate for `{id}` (run without --no-criterion)"
+            );
+        }
+    }
+
+    // 4. The numpy peer.
+    let peer_h = if opts.quick { 2.0 } else { horizon };
+    match numpy_peer(&root, peer_h) {
+        Some(w) => {
+            let ours = paper_wall * peer_h / horizon;
+            let _ = writeln!(
+                table,
+                "| plain numpy peer, same algorithm, {peer_h} s | {w:.2} s ({:.1}× real time) |",
+                peer_h / w
+            );
+            let _ = writeln!(
+                table,
+                "| synctrack / numpy speed-up (whole process{}) | {:.0}× |",
+                if opts.quick { ", scaled" } else { "" },
+                w / ours
+            );
+        }
+        None => {
+            let _ = writeln!(
+                notes,
+                "- numpy peer skipped: python3 with numpy not available"
+            );
+        }
+    }
+
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "`cargo xtask bench{}` on {cpus} CPUs (release binary, profile `{}`):\n",
+        if opts.quick { " --quick" } else { "" },
+        opts.cli_profile
+    );
+    md.push_str(&table);
+    if !notes.is_empty() {
+        let _ = writeln!(md, "\n{notes}");
+    }
+    std::fs::write(out.join("bench.md"), &md)?;
+    print!("{md}");
+    println!("\n(written to {})", out.join("bench.md").display());
+    Ok(())
+}

@@ -1,0 +1,541 @@
+//! `cargo xtask reproduce-paper [--out DIR] [--quick]`: run `scenarios/paper.json` and its
+//! ablations with the release `synctrack` binary, draw the figures, and write the report.
+//!
+//! Everything in the report is measured in this run; nothing is typed in by hand.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use serde_json::Value;
+use synctrack_report::{
+    FigureOptions, Trace, error_comparison_figure, max_abs_error, read_trace_csv,
+};
+
+use crate::{build_cli, workspace_root};
+
+/// Options of the task.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Output folder.
+    pub out: PathBuf,
+    /// Short horizon, and no refresh of `docs/` (for the CI test).
+    pub quick: bool,
+    /// Cargo profile of the `synctrack` binary (`release` unless a test says otherwise).
+    pub cli_profile: String,
+}
+
+/// Horizon of the quick variant (s) and the time from which its errors count.
+const QUICK_HORIZON: f64 = 3.0;
+const QUICK_AFTER: f64 = 2.0;
+/// A tracking error below this (m) counts as "converged" for the settle time.
+const SETTLE_BAND: f64 = 0.01;
+
+/// One run of the report: the paper scenario or an ablation.
+#[derive(Debug)]
+pub struct RunResult {
+    /// Short name (folder name).
+    pub name: &'static str,
+    /// What it changes with respect to the paper scenario.
+    pub what: &'static str,
+    /// Exit code of `synctrack run`.
+    pub exit_code: i32,
+    /// The run's stderr (the divergence message when it diverged).
+    pub stderr: String,
+    /// summary.json.
+    pub summary: Value,
+    /// The recorded trace.
+    pub trace: Trace,
+    /// Whole-process wall time (s).
+    pub wall_s: f64,
+}
+
+impl RunResult {
+    fn num(&self, path: &str) -> f64 {
+        lookup(&self.summary, path)
+            .and_then(Value::as_f64)
+            .unwrap_or(f64::NAN)
+    }
+    fn diverged(&self) -> bool {
+        self.exit_code != 0
+    }
+}
+
+/// Follow a dotted path into a JSON value.
+fn lookup<'a>(v: &'a Value, path: &str) -> Option<&'a Value> {
+    path.split('.').try_fold(v, |v, key| match v {
+        Value::Object(m) => m.get(key),
+        Value::Array(a) => key.parse::<usize>().ok().and_then(|i| a.get(i)),
+        _ => None,
+    })
+}
+
+/// Set a dotted path that must already exist.
+fn set(v: &mut Value, path: &str, new: Value) -> Result<()> {
+    let mut cur = v;
+    for key in path.split('.') {
+        cur = match cur {
+            Value::Object(m) => m.get_mut(key),
+            Value::Array(a) => key.parse::<usize>().ok().and_then(|i| a.get_mut(i)),
+            _ => None,
+        }
+        .with_context(|| format!("scenario has no field `{path}`"))?;
+    }
+    *cur = new;
+    Ok(())
+}
+
+fn read_json(path: &Path) -> Result<Value> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
+}
+
+fn write_json(path: &Path, v: &Value) -> Result<()> {
+    let text = serde_json::to_string_pretty(v)?;
+    std::fs::write(path, text + "\n").with_context(|| format!("writing {}", path.display()))
+}
+
+/// Run one scenario value with the release binary into `dir`.
+/// The scenario file actually run is kept as `DIR/scenarios/<name>.json`.
+fn run_one(
+    bin: &Path,
+    out: &Path,
+    name: &'static str,
+    what: &'static str,
+    scenario: &Value,
+    dir: &Path,
+    plots: bool,
+) -> Result<RunResult> {
+    let file = out.join("scenarios").join(format!("{name}.json"));
+    write_json(&file, scenario)?;
+    let mut cmd = Command::new(bin);
+    cmd.arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir)
+        .arg("--quiet");
+    if plots {
+        cmd.arg("--plots");
+    }
+    let start = Instant::now();
+    let output = cmd
+        .output()
+        .with_context(|| format!("running {}", bin.display()))?;
+    let wall_s = start.elapsed().as_secs_f64();
+    let exit_code = output.status.code().unwrap_or(-1);
+    let stderr = String::from_utf8_lossy(&output.stderr).trim().to_string();
+    if exit_code == 2 || exit_code < 0 {
+        bail!("`synctrack run` rejected the {name} scenario (exit {exit_code}): {stderr}");
+    }
+    let summary = read_json(&dir.join("summary.json"))?;
+    let mut trace = read_trace_csv(&dir.join("trace.csv")).map_err(|e| anyhow::anyhow!("{e}"))?;
+    // trace.csv carries no saturation limit; the scenario does
+    trace.u_limit = lookup(scenario, "controller.u_max").and_then(Value::as_f64);
+    Ok(RunResult {
+        name,
+        what,
+        exit_code,
+        stderr,
+        summary,
+        trace,
+        wall_s,
+    })
+}
+
+/// Time of the last sample at which any input sat on its limit (None: never).
+fn last_saturation(trace: &Trace) -> Option<f64> {
+    let limit = trace.u_limit?;
+    (0..trace.len())
+        .rev()
+        .find(|&k| {
+            trace
+                .agents
+                .iter()
+                .any(|a| a.u.get(k).is_some_and(|u| u.abs() >= limit * (1.0 - 1e-12)))
+        })
+        .map(|k| trace.t[k])
+}
+
+/// First time after which max_i |y_i − y_d| stays below `band` until the end.
+fn settle_time(trace: &Trace, band: f64) -> Option<f64> {
+    let err = max_abs_error(trace);
+    let last_bad = err.iter().rposition(|e| !(*e < band));
+    match last_bad {
+        None => trace.t.first().copied(),
+        Some(k) if k + 1 < err.len() => Some(trace.t[k + 1]),
+        Some(_) => None,
+    }
+}
+
+fn fmt_opt(v: Option<f64>, unit: &str) -> String {
+    v.map_or_else(|| "never".to_string(), |x| format!("{x:.2} {unit}"))
+}
+
+/// Run the task.
+pub fn reproduce(opts: &Options) -> Result<()> {
+    let started = Instant::now();
+    let root = workspace_root();
+    let bin = build_cli(&opts.cli_profile)?;
+    let out = if opts.out.is_absolute() {
+        opts.out.clone()
+    } else {
+        root.join(&opts.out)
+    };
+    if out.exists() {
+        // a previous report: start clean so no stale file survives
+        std::fs::remove_dir_all(&out).with_context(|| format!("clearing {}", out.display()))?;
+    }
+    for sub in ["ablations", "scenarios"] {
+        std::fs::create_dir_all(out.join(sub))
+            .with_context(|| format!("creating {}", out.display()))?;
+    }
+
+    let mut paper = read_json(&root.join("scenarios/paper.json"))?;
+    let mut disturbed = read_json(&root.join("scenarios/disturbed.json"))?;
+    if opts.quick {
+        for s in [&mut paper, &mut disturbed] {
+            set(s, "horizon", QUICK_HORIZON.into())?;
+            set(s, "metrics.after", QUICK_AFTER.into())?;
+        }
+    }
+    let after = lookup(&paper, "metrics.after")
+        .and_then(Value::as_f64)
+        .unwrap_or(f64::NAN);
+
+    // The Theorem 1 certificate of the paper graph.
+    let graph_file = out.join("paper_graph.json");
+    write_json(
+        &graph_file,
+        lookup(&paper, "graph").context("paper.json has no `graph`")?,
+    )?;
+    let check = Command::new(&bin)
+        .arg("graph")
+        .arg("check")
+        .arg(&graph_file)
+        .arg("--json")
+        .output()?;
+    if !matches!(check.status.code(), Some(0 | 1)) {
+        bail!(
+            "graph check failed: {}",
+            String::from_utf8_lossy(&check.stderr)
+        );
+    }
+    let certificate: Value =
+        serde_json::from_slice(&check.stdout).context("parsing graph check --json")?;
+    let readable = Command::new(&bin)
+        .arg("graph")
+        .arg("check")
+        .arg(&graph_file)
+        .output()?;
+    println!(
+        "Theorem 1 certificate of the paper graph:\n{}",
+        String::from_utf8_lossy(&readable.stdout)
+    );
+
+    // The paper scenario, with its figures, straight into DIR.
+    let main = run_one(
+        &bin,
+        &out,
+        "paper",
+        "the paper scenario as defined",
+        &paper,
+        &out,
+        true,
+    )?;
+
+    // Ablations.
+    let mut no_nn = paper.clone();
+    set(&mut no_nn, "controller.law", "no_nn".into())?;
+    let mut full_info = paper.clone();
+    set(&mut full_info, "controller.law", "full_information".into())?;
+    let mut slow = paper.clone();
+    let period = lookup(&paper, "sample_period")
+        .and_then(Value::as_f64)
+        .context("paper.json has no sample_period")?;
+    set(&mut slow, "sample_period", (2.0 * period).into())?;
+    let abl = out.join("ablations");
+    let ablations = vec![
+        run_one(
+            &bin,
+            &out,
+            "no_nn",
+            "the same team without the NN term θ̂ᵀψ",
+            &no_nn,
+            &abl.join("no_nn"),
+            false,
+        )?,
+        run_one(
+            &bin,
+            &out,
+            "full_information",
+            "every helicopter sees y_d (single-helicopter NN tracking)",
+            &full_info,
+            &abl.join("full_information"),
+            false,
+        )?,
+        run_one(
+            &bin,
+            &out,
+            "controller_500hz",
+            "controller sampled at 500 Hz instead of 1 kHz",
+            &slow,
+            &abl.join("controller_500hz"),
+            false,
+        )?,
+        run_one(
+            &bin,
+            &out,
+            "disturbed",
+            "scenarios/disturbed.json: input disturbances, ±10 % parameters",
+            &disturbed,
+            &abl.join("disturbed"),
+            false,
+        )?,
+    ];
+
+    let fig_opts = FigureOptions::default();
+    let mut runs: Vec<(&str, &Trace)> = vec![("paper", &main.trace)];
+    runs.extend(ablations.iter().map(|r| (r.name, &r.trace)));
+    error_comparison_figure(
+        &runs,
+        &fig_opts,
+        &out.join("fig_ablations.png"),
+        &out.join("fig_ablations.svg"),
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))?;
+
+    let total_s = started.elapsed().as_secs_f64();
+    let doc = render_markdown(&main, &ablations, &certificate, after, opts.quick, total_s);
+    std::fs::write(out.join("reproduction.md"), &doc)?;
+    print!("{}", ablation_table(&main, &ablations));
+    if !opts.quick {
+        let figs = root.join("docs/figures");
+        std::fs::create_dir_all(&figs)?;
+        for f in [
+            "fig2_altitude",
+            "fig3_control",
+            "fig4_weights",
+            "fig5_internal",
+            "fig_ablations",
+        ] {
+            std::fs::copy(out.join(format!("{f}.png")), figs.join(format!("{f}.png")))
+                .with_context(|| format!("copying {f}.png into docs/figures"))?;
+        }
+        std::fs::write(root.join("docs/reproduction.md"), &doc)?;
+        println!("wrote docs/reproduction.md and docs/figures/");
+    }
+    println!("outputs in {} ({total_s:.1} s in all)", out.display());
+    Ok(())
+}
+
+fn ablation_table(main: &RunResult, ablations: &[RunResult]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| run | what it changes | outcome | max abs error (m) | rms error (m) | max abs u (mrad) | saturated fraction | wall (s) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    for r in std::iter::once(main).chain(ablations) {
+        let outcome = if r.diverged() {
+            let t = r.trace.t.last().copied().unwrap_or(f64::NAN);
+            format!(
+                "**diverged** (exit {}; last recorded t = {t:.2} s)",
+                r.exit_code
+            )
+        } else {
+            "completed".to_string()
+        };
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.4} | {:.2} |",
+            r.name,
+            r.what,
+            outcome,
+            r.num("tracking.max_abs_error"),
+            r.num("tracking.rms_error"),
+            r.num("control.max_abs_u"),
+            r.num("control.saturated_fraction"),
+            r.wall_s
+        );
+    }
+    s
+}
+
+fn render_markdown(
+    main: &RunResult,
+    ablations: &[RunResult],
+    cert: &Value,
+    after: f64,
+    quick: bool,
+    total_s: f64,
+) -> String {
+    let mut s = String::new();
+    let cmd = if quick {
+        "cargo xtask reproduce-paper --quick"
+    } else {
+        "cargo xtask reproduce-paper"
+    };
+    let _ = writeln!(
+        s,
+        "# Reproduction of Cui, Ge & Ren, *Synchronized Altitude Tracking Control of Multiple Unmanned Helicopters*\n"
+    );
+    let _ = writeln!(
+        s,
+        "This file is written by `{cmd}` (the whole task took {total_s:.1} s, release build of the runs)."
+    );
+    let _ = writeln!(
+        s,
+        "Every number below comes from that run; rerun the command to refresh it. The scenario is"
+    );
+    let _ = writeln!(
+        s,
+        "`scenarios/paper.json`, defined in `docs/scenarios.md` after `shared/notes/paper-scenario.md`.\n"
+    );
+    if quick {
+        let _ = writeln!(
+            s,
+            "> **Quick variant**: short horizon, numbers not comparable with the full run.\n"
+        );
+    }
+    let figdir = if quick { "." } else { "figures" };
+    let _ = writeln!(s, "## The paper's claims, measured\n");
+    let _ = writeln!(
+        s,
+        "| claim of the paper (Sec. IV, Figs. 2–5) | measured in this run | holds |"
+    );
+    let _ = writeln!(s, "|---|---|---|");
+    let err = main.num("tracking.max_abs_error");
+    let rms = main.num("tracking.rms_error");
+    let settle = settle_time(&main.trace, SETTLE_BAND);
+    let per_agent: Vec<String> = lookup(&main.summary, "tracking.per_agent")
+        .and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .map(|x| {
+                    format!(
+                        "{}: {:.2} mm",
+                        x["agent"],
+                        1e3 * x["max_abs_error"].as_f64().unwrap_or(f64::NAN)
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let _ = writeln!(
+        s,
+        "| tracking errors of all six converge to a small neighbourhood of zero, although only helicopters 1 and 3 see y_d | max_i \\|y_i − y_d\\| over t ≥ {after} s = **{:.2} mm** (rms {:.2} mm); per helicopter {}; below {} cm for good from t = {} | {} |",
+        1e3 * err,
+        1e3 * rms,
+        per_agent.join(", "),
+        SETTLE_BAND * 100.0,
+        fmt_opt(settle, "s"),
+        yes(err < SETTLE_BAND && !main.diverged())
+    );
+    let umax = main.num("control.max_abs_u");
+    let limit = main.trace.u_limit.unwrap_or(f64::NAN);
+    let _ = writeln!(
+        s,
+        "| control inputs are bounded, within ±400 mrad | max \\|u_i\\| = **{umax:.1} mrad** (limit ±{limit} mrad); saturated fraction of samples {:.4}; last saturated sample at {} | {} |",
+        main.num("control.saturated_fraction"),
+        fmt_opt(last_saturation(&main.trace), "s"),
+        yes(umax <= limit)
+    );
+    let _ = writeln!(
+        s,
+        "| NN weights are bounded | max ‖θ̂_i‖ = **{:.2}**, max φ̂_i = **{:.3}** over the run | {} |",
+        main.num("adaptation.max_theta_norm"),
+        main.num("adaptation.max_phi_hat"),
+        yes(main.num("adaptation.max_theta_norm").is_finite())
+    );
+    let _ = writeln!(
+        s,
+        "| internal states (rotor speed) are bounded | η_i ∈ [**{:.3}, {:.3}**] rad/s | {} |",
+        main.num("internal.min"),
+        main.num("internal.max"),
+        yes(main.num("internal.min").is_finite() && main.num("internal.min") > 0.0)
+    );
+    let _ = writeln!(
+        s,
+        "\nCommand: `{cmd}` (or `synctrack run scenarios/paper.json --out DIR --plots` for the run alone).\n"
+    );
+
+    for (file, caption) in [
+        (
+            "fig2_altitude",
+            "Fig. 2 — altitude of the six helicopters with y_d, and |y_i − y_d| on a log scale.",
+        ),
+        (
+            "fig3_control",
+            "Fig. 3 — control inputs with the ±400 mrad saturation limits.",
+        ),
+        (
+            "fig4_weights",
+            "Fig. 4 — norms of the NN weights ‖θ̂_i‖ (and φ̂_i).",
+        ),
+        (
+            "fig5_internal",
+            "Fig. 5 — internal states (main-rotor speed).",
+        ),
+    ] {
+        let _ = writeln!(s, "![{caption}]({figdir}/{file}.png)\n\n*{caption}*\n");
+    }
+
+    let _ = writeln!(s, "## Theorem 1 certificate of the paper graph\n");
+    let _ = writeln!(
+        s,
+        "From `synctrack graph check` on the graph of `scenarios/paper.json`:\n"
+    );
+    let _ = writeln!(s, "| field | value |\n|---|---|");
+    if let Value::Object(m) = cert {
+        for (k, v) in m {
+            let _ = writeln!(s, "| `{k}` | {v} |");
+        }
+    }
+    let _ = writeln!(s, "\n## Ablations\n");
+    let _ = writeln!(
+        s,
+        "Errors count over t ≥ {after} s. A diverged run keeps what it recorded up to the divergence.\n"
+    );
+    s.push_str(&ablation_table(main, ablations));
+    let _ = writeln!(
+        s,
+        "\n![largest tracking error in the team, paper run and ablations]({figdir}/fig_ablations.png)\n"
+    );
+    for r in ablations.iter().filter(|r| r.diverged()) {
+        let _ = writeln!(s, "- `{}` stopped: {}", r.name, r.stderr.replace('\n', " "));
+    }
+    s.push_str(WHY_SECTION);
+    s
+}
+
+fn yes(b: bool) -> &'static str {
+    if b { "yes" } else { "**no**" }
+}
+
+const WHY_SECTION: &str = "
+## Where the paper is silent or wrong
+
+- **Theorem 1, \"L is positive definite\".** What holds is that L = I − A is a nonsingular
+  M-matrix (every eigenvalue has positive real part, L⁻¹ ≥ 0). Read as xᵀLx > 0 the statement is
+  false: a leader with one child that has several children is a counterexample, kept as a
+  regression test. The proof of Theorem 2 only needs L invertible, so the result stands. See
+  [docs/theory.md](theory.md).
+- **Lemma 2 uses λ_max(L⁻¹) as a gain.** For a non-symmetric L that is not a bound: on the paper
+  graph every eigenvalue of L⁻¹ is 1 while ‖L⁻¹‖₂ is larger (table above). See
+  [docs/theory.md](theory.md).
+- **The bracket of g(x).** The paper says the bracketed term of g lies in [1.4, 1.5]·10⁻³; with
+  the only constants at hand it is about 1.1·10⁻² at trim. The sign (negative) and the absence of
+  zero crossings, which is what the design needs, still hold. See [docs/model.md](model.md).
+- **Constants and units.** The paper defers the constants to Kaloust et al. (1997); K1 and the
+  units of u are assumptions, a0 and a4 are chosen so that 0.22 rad is the hover pitch. See
+  [docs/model.md](model.md).
+- **Silent details** fixed by `scenarios/paper.json`: the graph of Fig. 1, the NN centres, width
+  and input scaling, the sample rate and the discretisation of the update law (see
+  `docs/scenarios.md`). The law (13) is written for g > 0; with g < 0 the input is multiplied by
+  −sign(g) (Remark 3).
+- **The sample rate.** The paper gives none; with its gains the loop needs about 1 kHz: the
+  500 Hz ablation above diverges (see the sample-rate study in `docs/studies.md` when present).
+";

@@ -35,6 +35,11 @@ fn bench_basis(c: &mut Criterion) {
     }
     let nn = network(10, 40);
     let z: Vec<f64> = (0..10).map(|d| 0.1 * d as f64 - 0.3).collect();
+    // the same network without the run-time AVX2 dispatch (what a plain x86-64 build runs)
+    let mut psi_p = vec![0.0; 40];
+    group.bench_function("n10_l40_portable", |b| {
+        b.iter(|| nn.basis_without_dispatch(black_box(&z), black_box(&mut psi_p)))
+    });
     let theta: Vec<f64> = (0..40).map(|k| 0.01 * k as f64).collect();
     let mut psi = vec![0.0; 40];
     group.bench_function("n10_l40_evaluate_theta_dot_psi", |b| {

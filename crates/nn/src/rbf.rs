@@ -156,6 +156,33 @@ impl RbfNetwork {
     }
 }
 
+impl RbfNetwork {
+    /// The basis with whatever instruction set the build targets (SSE2 on plain x86-64).
+    #[inline(always)]
+    fn basis_portable(&self, z: &[f64], psi: &mut [f64]) {
+        self.distances(z, psi);
+        for p in psi.iter_mut() {
+            *p = exp_nonpos(-*p);
+        }
+    }
+
+    /// The same code compiled for AVX2 (four f64 lanes instead of two), chosen at run time
+    /// by [`Approximator::basis`], so a portable binary still uses the wide registers. Rust
+    /// never contracts `a * b + c` into a fused multiply-add, so the results are
+    /// bit-identical to [`Self::basis_portable`] (tested).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn basis_avx2(&self, z: &[f64], psi: &mut [f64]) {
+        self.basis_portable(z, psi);
+    }
+
+    /// The portable path, for the test that it agrees with the dispatched one.
+    #[doc(hidden)]
+    pub fn basis_without_dispatch(&self, z: &[f64], psi: &mut [f64]) {
+        self.basis_portable(z, psi);
+    }
+}
+
 fn check_vector(
     field: &'static str,
     v: &[f64],
@@ -189,10 +216,17 @@ impl Approximator for RbfNetwork {
 
     #[inline]
     fn basis(&self, z: &[f64], psi: &mut [f64]) {
-        self.distances(z, psi);
-        for p in psi.iter_mut() {
-            *p = exp_nonpos(-*p);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: `basis_avx2` only requires the AVX2 instruction set, detected just now
+            // on this CPU (the detection is cached after the first call).
+            #[allow(unsafe_code)]
+            unsafe {
+                self.basis_avx2(z, psi)
+            };
+            return;
         }
+        self.basis_portable(z, psi);
     }
 
     /// `grad[k * n + d] = ∂ψ_k/∂Z_d = −2 ψ_k (Ẑ_d − c_kd) / (w² scale_d)`.

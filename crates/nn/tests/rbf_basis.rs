@@ -123,3 +123,34 @@ fn shared_and_boxed_networks_are_approximators() {
     assert_eq!(boxed.basis_vec(&[0.0]), direct);
     assert_eq!(boxed.evaluate(&[2.0], &[0.0], &mut [0.0]), 2.0 * direct[0]);
 }
+
+/// The run-time dispatched basis (AVX2 where the CPU has it) is bit-identical to the
+/// portable one: Rust does not contract into FMA, so only the lane width differs. Checked on
+/// the paper's network at many random inputs, including far ones (ψ underflows to 0).
+#[test]
+fn dispatched_basis_is_bit_identical_to_the_portable_one() {
+    use rand::{Rng, SeedableRng};
+    let nn = synctrack_nn::RbfSpec {
+        inputs: 10,
+        nodes: Some(40),
+        layout: synctrack_nn::CentreLayout::halton(),
+        width: 2.0,
+        offset: None,
+        scale: None,
+    }
+    .validate()
+    .unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let (mut a, mut b) = (vec![0.0; 40], vec![0.0; 40]);
+    for _ in 0..2000 {
+        let spread = [0.5, 2.0, 30.0][rng.random_range(0..3)];
+        let z: Vec<f64> = (0..10)
+            .map(|_| spread * rng.random_range(-1.0..1.0))
+            .collect();
+        nn.basis(&z, &mut a);
+        nn.basis_without_dispatch(&z, &mut b);
+        for k in 0..40 {
+            assert_eq!(a[k].to_bits(), b[k].to_bits(), "z = {z:?}, k = {k}");
+        }
+    }
+}

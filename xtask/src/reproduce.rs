@@ -14,6 +14,7 @@ use synctrack_report::{
     FigureOptions, Trace, error_comparison_figure, max_abs_error, read_trace_csv,
 };
 
+use crate::util::{read_json, write_json};
 use crate::{build_cli, workspace_root};
 
 /// Options of the task.
@@ -61,6 +62,12 @@ impl RunResult {
     fn diverged(&self) -> bool {
         self.exit_code != 0
     }
+    /// Ran to the end but does not track: inputs on their limits most of the time, or an
+    /// error more than ten times the paper run's.
+    fn lost_tracking(&self, paper: &RunResult) -> bool {
+        self.num("control.saturated_fraction") > 0.5
+            || self.num("tracking.max_abs_error") > 10.0 * paper.num("tracking.max_abs_error")
+    }
 }
 
 /// Follow a dotted path into a JSON value.
@@ -85,17 +92,6 @@ fn set(v: &mut Value, path: &str, new: Value) -> Result<()> {
     }
     *cur = new;
     Ok(())
-}
-
-fn read_json(path: &Path) -> Result<Value> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
-}
-
-fn write_json(path: &Path, v: &Value) -> Result<()> {
-    let text = serde_json::to_string_pretty(v)?;
-    std::fs::write(path, text + "\n").with_context(|| format!("writing {}", path.display()))
 }
 
 /// Run one scenario value with the release binary into `dir`.
@@ -159,6 +155,19 @@ fn last_saturation(trace: &Trace) -> Option<f64> {
         .map(|k| trace.t[k])
 }
 
+/// Time of the first recorded sample at which any input sat on its limit (None: never).
+fn first_saturation(trace: &Trace) -> Option<f64> {
+    let limit = trace.u_limit?;
+    (0..trace.len())
+        .find(|&k| {
+            trace
+                .agents
+                .iter()
+                .any(|a| a.u.get(k).is_some_and(|u| u.abs() >= limit * (1.0 - 1e-12)))
+        })
+        .map(|k| trace.t[k])
+}
+
 /// First time after which max_i |y_i − y_d| stays below `band` until the end.
 fn settle_time(trace: &Trace, band: f64) -> Option<f64> {
     let err = max_abs_error(trace);
@@ -176,9 +185,10 @@ fn fmt_opt(v: Option<f64>, unit: &str) -> String {
 
 /// Run the task.
 pub fn reproduce(opts: &Options) -> Result<()> {
-    let started = Instant::now();
     let root = workspace_root();
     let bin = build_cli(&opts.cli_profile)?;
+    // timed from here: the build is cargo's business (a no-op once built)
+    let started = Instant::now();
     let out = if opts.out.is_absolute() {
         opts.out.clone()
     } else {
@@ -308,7 +318,17 @@ pub fn reproduce(opts: &Options) -> Result<()> {
     .map_err(|e| anyhow::anyhow!("{e}"))?;
 
     let total_s = started.elapsed().as_secs_f64();
-    let doc = render_markdown(&main, &ablations, &certificate, after, opts.quick, total_s);
+    let k = lookup(&paper, "controller.k")
+        .and_then(Value::as_f64)
+        .context("paper.json has no controller.k")?;
+    let doc = render_markdown(
+        &main,
+        &ablations,
+        &certificate,
+        (after, k, period),
+        opts.quick,
+        total_s,
+    );
     std::fs::write(out.join("reproduction.md"), &doc)?;
     print!("{}", ablation_table(&main, &ablations));
     if !opts.quick {
@@ -335,9 +355,9 @@ fn ablation_table(main: &RunResult, ablations: &[RunResult]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| run | what it changes | outcome | max abs error (m) | rms error (m) | max abs u (mrad) | saturated fraction | wall (s) |"
+        "| run | what it changes | outcome | max abs error (m) | rms error (m) | max abs u (mrad) | saturated fraction | first saturated | max φ̂ | wall (s) |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
     for r in std::iter::once(main).chain(ablations) {
         let outcome = if r.diverged() {
             let t = r.trace.t.last().copied().unwrap_or(f64::NAN);
@@ -345,12 +365,14 @@ fn ablation_table(main: &RunResult, ablations: &[RunResult]) -> String {
                 "**diverged** (exit {}; last recorded t = {t:.2} s)",
                 r.exit_code
             )
+        } else if r.lost_tracking(main) {
+            "**lost tracking** (ran to the end inside the envelope)".to_string()
         } else {
-            "completed".to_string()
+            "tracks".to_string()
         };
         let _ = writeln!(
             s,
-            "| `{}` | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.4} | {:.2} |",
+            "| `{}` | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.4} | {} | {:.1} | {:.2} |",
             r.name,
             r.what,
             outcome,
@@ -358,6 +380,8 @@ fn ablation_table(main: &RunResult, ablations: &[RunResult]) -> String {
             r.num("tracking.rms_error"),
             r.num("control.max_abs_u"),
             r.num("control.saturated_fraction"),
+            fmt_opt(first_saturation(&r.trace), "s"),
+            r.num("adaptation.max_phi_hat"),
             r.wall_s
         );
     }
@@ -368,7 +392,7 @@ fn render_markdown(
     main: &RunResult,
     ablations: &[RunResult],
     cert: &Value,
-    after: f64,
+    (after, k, period): (f64, f64, f64),
     quick: bool,
     total_s: f64,
 ) -> String {
@@ -508,7 +532,51 @@ fn render_markdown(
         let _ = writeln!(s, "- `{}` stopped: {}", r.name, r.stderr.replace('\n', " "));
     }
     s.push_str(WHY_SECTION);
+    if let Some(slow) = ablations.iter().find(|r| r.name == "controller_500hz") {
+        s.push_str(&sample_rate_note(main, slow, k, period));
+    }
     s
+}
+
+/// |g| at the hover trim, per mrad (docs/model.md, tested in synctrack-plant).
+const G_TRIM: f64 = 81.6;
+
+/// The sample-rate bullet, from the runs' numbers.
+fn sample_rate_note(main: &RunResult, slow: &RunResult, k: f64, period: f64) -> String {
+    let phi = main.num("adaptation.max_phi_hat");
+    let c = |phi: f64, t: f64| G_TRIM * (k + phi / 2.0) * t;
+    let phi_crit = 2.0 * (2.0 / (G_TRIM * 2.0 * period) - k);
+    let outcome = if slow.diverged() {
+        format!("it diverged: {}", slow.stderr.replace('\n', " "))
+    } else if slow.lost_tracking(main) {
+        format!(
+            "it lost tracking without leaving the flight envelope (so the divergence detector does \
+             not stop it): inputs on their limits in {:.0} % of the samples from t = {}, \
+             largest error {:.2} m, and φ̂ ran away to {:.0} (the 1 kHz run peaks at {phi:.1})",
+            100.0 * slow.num("control.saturated_fraction"),
+            fmt_opt(first_saturation(&slow.trace), "s"),
+            slow.num("tracking.max_abs_error"),
+            slow.num("adaptation.max_phi_hat"),
+        )
+    } else {
+        "it still tracked in this run".to_string()
+    };
+    format!(
+        "- **The sample rate.** The paper gives none. At {:.0} Hz instead of {:.0} Hz {outcome}. \
+         A first-order estimate explains why about 1 kHz is needed: with u held over a period, \
+         the filtered error sees s⁺ ≈ (1 − c) s with c = |g| (k + φ̂/2) T, stable only for c < 2 \
+         (|g| = {G_TRIM} per mrad at trim, [docs/model.md](model.md)). φ̂ grows with s²/2 in the \
+         start-up transient; at {:.0} Hz its peak {phi:.1} gives c = {:.2} < 2, at {:.0} Hz the \
+         same φ̂ gives c = {:.2} (c passes 2 once φ̂ > {phi_crit:.1}); the loop then chatters \
+         between the limits, s² stays large and φ̂ keeps growing. The sample-rate study in \
+         [docs/studies.md](studies.md) locates the boundary.\n",
+        0.5 / period,
+        1.0 / period,
+        1.0 / period,
+        c(phi, period),
+        0.5 / period,
+        c(phi, 2.0 * period),
+    )
 }
 
 fn yes(b: bool) -> &'static str {
@@ -536,6 +604,4 @@ const WHY_SECTION: &str = "
   and input scaling, the sample rate and the discretisation of the update law (see
   `docs/scenarios.md`). The law (13) is written for g > 0; with g < 0 the input is multiplied by
   −sign(g) (Remark 3).
-- **The sample rate.** The paper gives none; with its gains the loop needs about 1 kHz: the
-  500 Hz ablation above diverges (see the sample-rate study in `docs/studies.md` when present).
 ";

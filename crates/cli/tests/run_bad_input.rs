@@ -105,14 +105,20 @@ fn a_switching_topology_that_breaks_theorem_1_names_its_interval() {
 fn theorem_1_violations_can_be_downgraded_to_a_warning() {
     let mut v = scenario("switching.json");
     let sw = &mut v["communication"]["switching"][1]["graph"]["edges"];
-    let kept: Vec<_> = sw
+    // the chain phase with 2 -> 3 replaced by 4 -> 3: followers 3..6 form a closed set
+    let rewired: Vec<_> = sw
         .as_array()
         .unwrap()
         .iter()
-        .filter(|e| e["to"] != json!(3))
-        .cloned()
+        .map(|e| {
+            if e["to"] == json!(3) {
+                json!({"from": 4, "to": 3})
+            } else {
+                e.clone()
+            }
+        })
         .collect();
-    *sw = json!(kept);
+    *sw = json!(rewired);
     v["communication"]["on_theorem1_violation"] = json!("warn");
     v["horizon"] = json!(0.05);
     v["metrics"]["after"] = json!(0.0);
@@ -130,6 +136,32 @@ fn theorem_1_violations_can_be_downgraded_to_a_warning() {
     let summary = read_summary(&out);
     assert_eq!(summary["topology"][2]["spanning_tree"], json!(false));
     assert_eq!(summary["warnings"].as_array().unwrap().len(), 1);
+}
+
+#[test]
+fn a_follower_without_neighbours_is_an_error_even_with_warn() {
+    let mut v = scenario("switching.json");
+    let sw = &mut v["communication"]["switching"][1]["graph"]["edges"];
+    let kept: Vec<_> = sw
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["to"] != json!(3))
+        .cloned()
+        .collect();
+    *sw = json!(kept);
+    v["communication"]["on_theorem1_violation"] = json!("warn");
+    let file = write("isolated.json", &v);
+    let out = fresh("out");
+    let o = run(&file, &out, &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let msg = stderr(&o);
+    assert!(
+        msg.contains("communication.switching[1].graph")
+            && msg.contains("follower 3 has no neighbour"),
+        "{msg}"
+    );
+    assert!(!out.join("summary.json").exists());
 }
 
 #[test]

@@ -141,7 +141,21 @@ pub(super) fn validate(spec: ScenarioSpec, origin: &str) -> Check<Scenario> {
             );
             match c.on_theorem1_violation {
                 OnViolation::Error => return bad(path.as_str(), msg),
-                OnViolation::Warn => warnings.push(format!("{path}: {msg}")),
+                OnViolation::Warn => {
+                    // A follower without any neighbour (unreachable, so only here) has no
+                    // reference at all, an empty average: even `"warn"` cannot run it.
+                    let nb = g.neighbours();
+                    if let Some(i) = (1..=followers).find(|&i| nb.in_degree(i) == 0) {
+                        return bad(
+                            path.as_str(),
+                            format!(
+                                "follower {i} has no neighbour on [{from_t}, {until}) s, so it has \
+                                 no reference (not even with on_theorem1_violation = \"warn\")"
+                            ),
+                        );
+                    }
+                    warnings.push(format!("{path}: {msg}"))
+                }
             }
         }
         topology.push(TopologySummary {

@@ -124,7 +124,7 @@ impl MetricsAccumulator {
         let per_agent: Vec<AgentTracking> = (0..n)
             .map(|i| AgentTracking {
                 agent: i + 1,
-                max_abs_error: self.max_err[i],
+                max_abs_error: self.max_or_none(self.max_err[i]),
                 rms_error: rms(self.sum_sq[i], self.counted),
             })
             .collect();
@@ -134,7 +134,7 @@ impl MetricsAccumulator {
             tracking: Tracking {
                 after: self.after,
                 samples: self.counted,
-                max_abs_error: self.max_err.iter().copied().fold(0.0, f64::max),
+                max_abs_error: self.max_or_none(self.max_err.iter().copied().fold(0.0, f64::max)),
                 rms_error: rms(total_sq, self.counted * n as u64),
                 per_agent,
             },
@@ -153,6 +153,14 @@ impl MetricsAccumulator {
                 max: self.eta_max,
             },
         }
+    }
+}
+
+impl MetricsAccumulator {
+    /// A largest error over no samples is not 0 (which would read as perfect tracking) but
+    /// NaN, written as `null` like the rms.
+    fn max_or_none(&self, max: f64) -> f64 {
+        if self.counted == 0 { f64::NAN } else { max }
     }
 }
 

@@ -3,6 +3,8 @@
 
 mod bench;
 mod reproduce;
+mod studies;
+mod util;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -49,6 +51,22 @@ enum Task {
         #[arg(long, default_value = "release", hide = true)]
         cli_profile: String,
     },
+    /// Robustness studies (sample rate, gains, topology, delay and loss), each a sweep run by
+    /// `synctrack sweep`, with a figure and a table in docs/studies.md.
+    Studies {
+        /// Run only this study (and replace only its section of docs/studies.md).
+        #[arg(long, value_parser = studies::STUDIES)]
+        only: Option<String>,
+        /// Short horizon and fewer points (for tests and CI); does not refresh `docs/`.
+        #[arg(long)]
+        quick: bool,
+        /// Output folder: per study its sweep file, sweep folder, figure and table.
+        #[arg(long, default_value = "target/studies")]
+        out: PathBuf,
+        /// Cargo profile of the `synctrack` binary.
+        #[arg(long, default_value = "release", hide = true)]
+        cli_profile: String,
+    },
 }
 
 fn main() -> Result<()> {
@@ -72,6 +90,17 @@ fn main() -> Result<()> {
             out,
             quick,
             no_criterion,
+            cli_profile,
+        }),
+        Task::Studies {
+            only,
+            quick,
+            out,
+            cli_profile,
+        } => studies::studies(&studies::Options {
+            out,
+            only,
+            quick,
             cli_profile,
         }),
     }

@@ -171,7 +171,7 @@ fn first_saturation(trace: &Trace) -> Option<f64> {
 /// First time after which max_i |y_i − y_d| stays below `band` until the end.
 fn settle_time(trace: &Trace, band: f64) -> Option<f64> {
     let err = max_abs_error(trace);
-    let last_bad = err.iter().rposition(|e| !(*e < band));
+    let last_bad = err.iter().rposition(|e| e.is_nan() || *e >= band);
     match last_bad {
         None => trace.t.first().copied(),
         Some(k) if k + 1 < err.len() => Some(trace.t[k + 1]),
@@ -568,14 +568,16 @@ fn sample_rate_note(main: &RunResult, slow: &RunResult, k: f64, period: f64) -> 
          (|g| = {G_TRIM} per mrad at trim, [docs/model.md](model.md)). φ̂ grows with s²/2 in the \
          start-up transient; at {:.0} Hz its peak {phi:.1} gives c = {:.2} < 2, at {:.0} Hz the \
          same φ̂ gives c = {:.2} (c passes 2 once φ̂ > {phi_crit:.1}); the loop then chatters \
-         between the limits, s² stays large and φ̂ keeps growing. The sample-rate study in \
-         [docs/studies.md](studies.md) locates the boundary.\n",
+         between the limits, s² stays large and φ̂ keeps growing. The estimate puts the \
+         boundary at T = 2 / (|g| (k + φ̂/2)) = {:.3} ms; the sample-rate study in \
+         [docs/studies.md](studies.md) measures it.\n",
         0.5 / period,
         1.0 / period,
         1.0 / period,
         c(phi, period),
         0.5 / period,
         c(phi, 2.0 * period),
+        1e3 * 2.0 / (G_TRIM * (k + phi / 2.0)),
     )
 }
 

@@ -1,0 +1,643 @@
+//! `cargo xtask studies [--only NAME] [--quick] [--out DIR]`: robustness studies of the paper's
+//! law, each a sweep file run by `synctrack sweep --jobs 2`, drawn as one figure and one table.
+//!
+//! Studies (their modules): `sample-rate` (the paper's gains at sample periods around the
+//! stability boundary), `gains` (k × γ2), `topology` (chains, star, ring and the paper graph
+//! against the Theorem 1 certificate's ‖L⁻¹‖₂ and ‖L⁻¹‖∞), `delay-loss` (link delay × packet
+//! loss). Each writes into `OUT/NAME/`: the sweep file it ran (`NAME.sweep.json`, base scenario
+//! inline, so it reruns as is), the sweep's folder (`runs/`: `sweep.json`, `results.jsonl`),
+//! the figure (`study_*.png`, `.svg`), its table as `rows.json` and its section of the report
+//! (`section.md`). `OUT/studies.md` is the report of this run; the full run (not `--quick`)
+//! also writes `docs/studies.md` and `docs/figures/study_*.png`. With `--only NAME` only that
+//! study runs and only its section of `docs/studies.md` is replaced.
+//!
+//! Every number of the report comes from the run; the interpretation sentences are generated
+//! from the same numbers.
+
+mod delay_loss;
+mod gains;
+mod sample_rate;
+mod topology;
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use anyhow::{Context, Result, anyhow, bail};
+use serde_json::{Map, Value, json};
+use synctrack_report::{FigureOptions, LinePlot, line_figure};
+
+use crate::util::{read_json, write_json};
+use crate::{build_cli, workspace_root};
+
+/// The studies, in report order.
+pub const STUDIES: [&str; 4] = ["sample-rate", "gains", "topology", "delay-loss"];
+
+/// Worker threads of every sweep.
+const JOBS: usize = 2;
+/// Horizon of the quick variant (s) and the time from which its errors count.
+const QUICK_HORIZON: f64 = 2.0;
+const QUICK_AFTER: f64 = 1.0;
+/// A completed run "tracks" when no input is saturated after `metrics.after` and its largest
+/// error after `metrics.after` is below this (m). The runs that lose tracking in these studies
+/// sit on the input limits for good with errors of decimetres to metres; the ones that track
+/// stay within a few centimetres.
+pub const TRACK_BAND: f64 = 0.05;
+
+/// Options of the task.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Output folder.
+    pub out: PathBuf,
+    /// Run only this study.
+    pub only: Option<String>,
+    /// Short horizon and fewer points; does not refresh `docs/`.
+    pub quick: bool,
+    /// Cargo profile of the `synctrack` binary.
+    pub cli_profile: String,
+}
+
+/// What a study needs: the binary, its folder, the base scenario.
+pub struct Ctx {
+    /// The `synctrack` binary.
+    pub bin: PathBuf,
+    /// `OUT/NAME/`.
+    pub dir: PathBuf,
+    /// The quick variant.
+    pub quick: bool,
+    /// `scenarios/paper.json`.
+    pub paper: Value,
+    /// `scenarios/swarm-10k.json` (its `plant.initial_spread` gives any team its initial states).
+    pub swarm: Value,
+    /// `set` of every sweep: the quick horizon, or nothing.
+    pub common_set: Map<String, Value>,
+    /// Time from which errors count (s).
+    pub after: f64,
+    /// Horizon (s).
+    pub horizon: f64,
+}
+
+impl Ctx {
+    /// A sweep file with the paper scenario inline as its base, the common `set` plus `set`,
+    /// and `axes` (`[path, values]`).
+    pub fn sweep_file(
+        &self,
+        description: &str,
+        set: &[(&str, Value)],
+        axes: &[(&str, Vec<Value>)],
+    ) -> Value {
+        let mut all = self.common_set.clone();
+        for (k, v) in set {
+            all.insert((*k).to_string(), v.clone());
+        }
+        json!({
+            "description": description,
+            "base": self.paper,
+            "set": all,
+            "axes": axes
+                .iter()
+                .map(|(path, values)| json!({"path": path, "values": values}))
+                .collect::<Vec<_>>(),
+        })
+    }
+
+    /// Write the sweep file as `DIR/NAME.sweep.json`, run it with `synctrack sweep --jobs 2`
+    /// into `DIR/runs`, and read back one record per run, in the order of the grid (the first
+    /// axis slowest). Fails unless the manifest's runs are the grid's points and every run is
+    /// recorded exactly once.
+    pub fn run_sweep(&self, name: &str, sweep: &Value) -> Result<Sweep> {
+        let file = self.dir.join(format!("{name}.sweep.json"));
+        write_json(&file, sweep)?;
+        let dir = self.dir.join("runs");
+        let start = Instant::now();
+        let output = Command::new(&self.bin)
+            .arg("sweep")
+            .arg(&file)
+            .arg("--out")
+            .arg(&dir)
+            .args(["--jobs", &JOBS.to_string(), "--quiet"])
+            .output()
+            .with_context(|| format!("running {}", self.bin.display()))?;
+        let wall_s = start.elapsed().as_secs_f64();
+        if !output.status.success() {
+            bail!(
+                "`synctrack sweep {}` failed ({}): {}",
+                file.display(),
+                output.status,
+                String::from_utf8_lossy(&output.stderr).trim()
+            );
+        }
+        let grid = expand(sweep)?;
+        let manifest = read_json(&dir.join("sweep.json"))?;
+        let runs = manifest["runs"]
+            .as_array()
+            .context("sweep.json has no `runs` list")?;
+        if runs.len() != grid.len() {
+            bail!(
+                "{name}: the manifest lists {} runs, the sweep file has {} grid points",
+                runs.len(),
+                grid.len()
+            );
+        }
+        let results = dir.join("results.jsonl");
+        let text = std::fs::read_to_string(&results)
+            .with_context(|| format!("reading {}", results.display()))?;
+        let mut by_id: Map<String, Value> = Map::new();
+        for (n, line) in text.lines().enumerate() {
+            let v: Value = serde_json::from_str(line)
+                .with_context(|| format!("{} line {}", results.display(), n + 1))?;
+            let id = v["run"]
+                .as_str()
+                .with_context(|| format!("{} line {}: no `run` id", results.display(), n + 1))?
+                .to_string();
+            if by_id.insert(id.clone(), v).is_some() {
+                bail!("{}: run {id} is recorded twice", results.display());
+            }
+        }
+        let mut records = Vec::with_capacity(grid.len());
+        for (k, (entry, point)) in runs.iter().zip(&grid).enumerate() {
+            let id = entry["run"]
+                .as_str()
+                .with_context(|| format!("sweep.json: runs[{k}] has no id"))?;
+            for (path, want) in point {
+                let got = &entry["params"][path.as_str()];
+                if !same_value(got, want) {
+                    bail!("{name}: run {id} has {path} = {got}, the grid point {k} has {want}");
+                }
+            }
+            let v = by_id
+                .remove(id)
+                .with_context(|| format!("{}: run {id} is missing", results.display()))?;
+            records.push(Record::from_line(v)?);
+        }
+        if let Some(id) = by_id.keys().next() {
+            bail!("{}: run {id} is not in the manifest", results.display());
+        }
+        Ok(Sweep {
+            records,
+            wall_s,
+            file,
+        })
+    }
+
+    /// Draw `plot` as `DIR/FILE.png` and `.svg`.
+    pub fn figure(&self, file: &str, plot: &LinePlot) -> Result<()> {
+        line_figure(
+            plot,
+            &FigureOptions::default(),
+            &self.dir.join(format!("{file}.png")),
+            &self.dir.join(format!("{file}.svg")),
+        )
+        .map_err(|e| anyhow!("{e}"))
+    }
+}
+
+/// The grid of a sweep file: every point as `(path, value)` pairs, first axis slowest.
+fn expand(sweep: &Value) -> Result<Vec<Vec<(String, Value)>>> {
+    let mut grid: Vec<Vec<(String, Value)>> = vec![Vec::new()];
+    for axis in sweep["axes"].as_array().context("sweep file has no axes")? {
+        let path = axis["path"].as_str().context("axis without a path")?;
+        let values = axis["values"].as_array().context("axis without values")?;
+        grid = grid
+            .into_iter()
+            .flat_map(|point| {
+                values.iter().map(move |v| {
+                    let mut p = point.clone();
+                    p.push((path.to_string(), v.clone()));
+                    p
+                })
+            })
+            .collect();
+    }
+    Ok(grid)
+}
+
+/// Equal JSON values, numbers to a relative 1e-12 (a float may come back a last bit off).
+fn same_value(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => match (x.as_f64(), y.as_f64()) {
+            (Some(x), Some(y)) => (x - y).abs() <= 1e-12 * x.abs().max(y.abs()),
+            _ => x == y,
+        },
+        _ => a == b,
+    }
+}
+
+/// A sweep that ran.
+pub struct Sweep {
+    /// One record per grid point, in grid order.
+    pub records: Vec<Record>,
+    /// Wall time of the `synctrack sweep` process (s).
+    pub wall_s: f64,
+    /// The sweep file.
+    pub file: PathBuf,
+}
+
+/// One line of results.jsonl.
+pub struct Record {
+    /// Run id.
+    pub run: String,
+    /// The run's summary.json (up to the divergence for a diverged run).
+    pub summary: Value,
+    /// The runner's message of a failed run.
+    pub error: Option<String>,
+}
+
+impl Record {
+    fn from_line(v: Value) -> Result<Self> {
+        let run = v["run"].as_str().unwrap_or_default().to_string();
+        let summary = v
+            .get("summary")
+            .filter(|s| s.is_object())
+            .cloned()
+            .with_context(|| format!("run {run} has no summary"))?;
+        Ok(Self {
+            run,
+            summary,
+            error: v["error"].as_str().map(str::to_string),
+        })
+    }
+
+    /// A number of the summary by JSON pointer (`/tracking/max_abs_error`); NaN when absent.
+    pub fn num(&self, pointer: &str) -> f64 {
+        self.summary
+            .pointer(pointer)
+            .and_then(Value::as_f64)
+            .unwrap_or(f64::NAN)
+    }
+
+    /// The time of the bad sample when the run diverged.
+    pub fn diverged_at(&self) -> Option<f64> {
+        let diverged = self.summary["status"] == "diverged" || self.error.is_some();
+        diverged.then(|| {
+            let t = self.num("/error/t");
+            if t.is_nan() { self.num("/t_final") } else { t }
+        })
+    }
+
+    /// Largest |y_i − y_d| over t ≥ after; NaN when no sample counts (diverged before).
+    pub fn max_error(&self) -> f64 {
+        if self.num("/tracking/samples") > 0.0 {
+            self.num("/tracking/max_abs_error")
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// Fraction of the (instant, follower) pairs after `metrics.after` with a saturated input;
+    /// NaN when no instant counts (diverged before).
+    pub fn saturated_after(&self) -> f64 {
+        if self.num("/tracking/samples") > 0.0 {
+            self.num("/control/saturated_fraction_after")
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// [`Record::saturated_after`] for a table: `0.1234`, or `—`.
+    pub fn saturated_cell(&self) -> String {
+        let v = self.saturated_after();
+        if v.is_finite() {
+            format!("{v:.4}")
+        } else {
+            "—".into()
+        }
+    }
+
+    /// Completed, error below [`TRACK_BAND`], no saturation after `metrics.after`.
+    pub fn tracks(&self) -> bool {
+        self.diverged_at().is_none()
+            && self.max_error() < TRACK_BAND
+            && self.saturated_after() == 0.0
+    }
+
+    /// The follower with the largest error after `metrics.after` and that error.
+    pub fn worst_agent(&self) -> Option<(u64, f64)> {
+        self.summary["tracking"]["per_agent"]
+            .as_array()?
+            .iter()
+            .filter_map(|a| Some((a["agent"].as_u64()?, a["max_abs_error"].as_f64()?)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    /// "completed" or "**diverged** at t = … s (reason)".
+    pub fn outcome(&self) -> String {
+        match self.diverged_at() {
+            None => "completed".into(),
+            Some(t) => {
+                let reason = self.summary["error"]["reason"].as_str().unwrap_or("");
+                let agent = self.summary["error"]["agent"].as_u64().unwrap_or(0);
+                format!("**diverged** at t = {t:.3} s (follower {agent}: {reason})")
+            }
+        }
+    }
+
+    /// The error for a table: `7.205e-3`, or `—` when no sample counts.
+    pub fn error_cell(&self) -> String {
+        fmt_e(self.max_error())
+    }
+}
+
+/// `1.234e-3`, or `—` for NaN.
+pub fn fmt_e(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.3e}")
+    } else {
+        "—".into()
+    }
+}
+
+/// A number for JSON: null when not finite.
+pub fn finite(v: f64) -> Value {
+    if v.is_finite() { json!(v) } else { Value::Null }
+}
+
+/// "yes" / "**no**".
+pub fn yes(b: bool) -> &'static str {
+    if b { "yes" } else { "**no**" }
+}
+
+/// The result of one study: its report section and its table as JSON.
+pub struct Section {
+    /// Study name (`sample-rate`).
+    pub name: &'static str,
+    /// Heading.
+    pub title: &'static str,
+    /// What the study asks, and how.
+    pub question: String,
+    /// The markdown table.
+    pub table: String,
+    /// Figure file stem (`study_sample_rate`).
+    pub figure: &'static str,
+    /// Figure caption.
+    pub caption: String,
+    /// Sentences that state what the numbers show.
+    pub findings: Vec<String>,
+    /// Number of runs.
+    pub runs: usize,
+    /// Wall time of the sweep process (s).
+    pub sweep_s: f64,
+    /// The sweep file (for the report: its name in the study folder).
+    pub sweep_file: PathBuf,
+    /// The table as JSON (`rows.json`).
+    pub rows: Value,
+}
+
+/// The study's whole wall time is measured around this call.
+fn run_study(name: &str, ctx: &Ctx) -> Result<Section> {
+    match name {
+        "sample-rate" => sample_rate::run(ctx),
+        "gains" => gains::run(ctx),
+        "topology" => topology::run(ctx),
+        "delay-loss" => delay_loss::run(ctx),
+        other => bail!("no study named `{other}` (studies: {})", STUDIES.join(", ")),
+    }
+}
+
+fn begin_marker(name: &str) -> String {
+    format!("<!-- study:{name}:begin -->")
+}
+fn end_marker(name: &str) -> String {
+    format!("<!-- study:{name}:end -->")
+}
+
+/// One study's section of the report; `figdir` is where the PNG lies relative to the report,
+/// and paths under `root` are written relative to it.
+fn render_section(
+    s: &Section,
+    number: usize,
+    wall_s: f64,
+    figdir: &str,
+    quick: bool,
+    root: &Path,
+) -> String {
+    let mut md = String::new();
+    let cmd = if quick {
+        format!("cargo xtask studies --only {} --quick", s.name)
+    } else {
+        format!("cargo xtask studies --only {}", s.name)
+    };
+    let _ = writeln!(md, "{}", begin_marker(s.name));
+    let _ = writeln!(md, "## {number}. {} (`{}`)\n", s.title, s.name);
+    let _ = writeln!(md, "**Question.** {}\n", s.question);
+    let rel = |p: &Path| p.strip_prefix(root).unwrap_or(p).display().to_string();
+    let _ = writeln!(
+        md,
+        "**Command.** `{cmd}` ran in **{wall_s:.1} s**, of which {:.1} s were the sweep of {} \
+         runs: `synctrack sweep {} --out {} --jobs {JOBS}`.\n",
+        s.sweep_s,
+        s.runs,
+        rel(&s.sweep_file),
+        rel(&s.sweep_file.with_file_name("runs")),
+    );
+    md.push_str(&s.table);
+    let _ = writeln!(
+        md,
+        "\n![{}]({figdir}/{}.png)\n\n*{}*\n",
+        s.caption, s.figure, s.caption
+    );
+    let _ = writeln!(md, "**What the numbers show.** {}\n", s.findings.join(" "));
+    let _ = writeln!(md, "{}", end_marker(s.name));
+    md
+}
+
+fn render_header(
+    cpus: usize,
+    profile: &str,
+    quick: bool,
+    total_s: Option<f64>,
+    after: f64,
+    horizon: f64,
+) -> String {
+    let mut md = String::new();
+    let _ = writeln!(md, "# Robustness studies\n");
+    let _ = writeln!(
+        md,
+        "This file is written by `cargo xtask studies` (the `{profile}` build of `synctrack`, \
+         {cpus} CPUs, every sweep run with `synctrack sweep --jobs {JOBS}`). Every number below \
+         comes from that run, and so do the sentences under each table; \
+         `cargo xtask studies --only NAME` reruns one study and replaces its section.{}\n",
+        total_s.map_or(String::new(), |t| format!(
+            " The last run of all four studies took {t:.1} s."
+        ))
+    );
+    if quick {
+        let _ = writeln!(
+            md,
+            "> **Quick variant**: {horizon} s horizon, errors from {after} s, fewer points; the \
+             numbers are not comparable with the full run.\n"
+        );
+    }
+    let _ = writeln!(
+        md,
+        "Each study starts from `scenarios/paper.json` ({horizon} s) and changes what its \
+         sweep file says. The error is max_i |y_i − y_d| over t ≥ {after} s (`metrics.after`), \
+         from the run's `summary.json`. A run **diverged** when it left the model's flight \
+         envelope or produced a non-finite value (the runner stops it); a completed run \
+         **tracks** when that error is below {} cm and no input was saturated after {after} s. \
+         Each study's sweep file (base scenario inline, rerunnable with `synctrack sweep`) and \
+         its `results.jsonl` are kept under the output folder (`target/studies/NAME/` by \
+         default).\n",
+        TRACK_BAND * 100.0
+    );
+    md
+}
+
+/// Replace (or append) the section of `name` in an existing report.
+fn splice_section(doc: &str, name: &str, section: &str) -> String {
+    let (b, e) = (begin_marker(name), end_marker(name));
+    match (doc.find(&b), doc.find(&e)) {
+        (Some(i), Some(j)) if i < j => {
+            let mut end = j + e.len();
+            if doc[end..].starts_with('\n') {
+                end += 1;
+            }
+            format!("{}{section}{}", &doc[..i], &doc[end..])
+        }
+        _ => format!("{doc}\n{section}"),
+    }
+}
+
+/// Run the task.
+pub fn studies(opts: &Options) -> Result<()> {
+    let root = workspace_root();
+    let bin = build_cli(&opts.cli_profile)?;
+    let started = Instant::now();
+    let out = if opts.out.is_absolute() {
+        opts.out.clone()
+    } else {
+        root.join(&opts.out)
+    };
+    let names: Vec<&str> = match &opts.only {
+        Some(n) if STUDIES.contains(&n.as_str()) => vec![n.as_str()],
+        Some(n) => bail!("no study named `{n}` (studies: {})", STUDIES.join(", ")),
+        None => STUDIES.to_vec(),
+    };
+    let paper = read_json(&root.join("scenarios/paper.json"))?;
+    let swarm = read_json(&root.join("scenarios/swarm-10k.json"))?;
+    let mut common_set = Map::new();
+    let (horizon, after) = if opts.quick {
+        common_set.insert("horizon".into(), QUICK_HORIZON.into());
+        common_set.insert("metrics.after".into(), QUICK_AFTER.into());
+        (QUICK_HORIZON, QUICK_AFTER)
+    } else {
+        (
+            paper["horizon"]
+                .as_f64()
+                .context("paper.json has no horizon")?,
+            paper
+                .pointer("/metrics/after")
+                .and_then(Value::as_f64)
+                .context("paper.json has no metrics.after")?,
+        )
+    };
+    let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
+
+    let mut sections = Vec::new();
+    for name in &names {
+        let dir = out.join(name);
+        if dir.exists() {
+            // a sweep folder is refused without --resume: start the study clean
+            std::fs::remove_dir_all(&dir).with_context(|| format!("clearing {}", dir.display()))?;
+        }
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        let ctx = Ctx {
+            bin: bin.clone(),
+            dir: dir.clone(),
+            quick: opts.quick,
+            paper: paper.clone(),
+            swarm: swarm.clone(),
+            common_set: common_set.clone(),
+            after,
+            horizon,
+        };
+        let t0 = Instant::now();
+        let section = run_study(name, &ctx).with_context(|| format!("study `{name}`"))?;
+        let wall_s = t0.elapsed().as_secs_f64();
+        write_json(&dir.join("rows.json"), &section.rows)?;
+        let number = STUDIES.iter().position(|s| s == name).unwrap_or(0) + 1;
+        let local = render_section(&section, number, wall_s, name, opts.quick, &root);
+        std::fs::write(dir.join("section.md"), &local)?;
+        println!("{name}: {} runs, {wall_s:.1} s", section.runs);
+        sections.push((section, number, wall_s, local));
+    }
+    let total_s = started.elapsed().as_secs_f64();
+    let full = opts.only.is_none();
+    let header = render_header(
+        cpus,
+        &opts.cli_profile,
+        opts.quick,
+        full.then_some(total_s),
+        after,
+        horizon,
+    );
+
+    // OUT/studies.md: this run's sections (figures beside them)
+    let mut doc = header.clone();
+    for (_, _, _, local) in &sections {
+        doc.push_str(local);
+        doc.push('\n');
+    }
+    std::fs::write(out.join("studies.md"), &doc)?;
+
+    if !opts.quick {
+        let figs = root.join("docs/figures");
+        std::fs::create_dir_all(&figs)?;
+        let docs_file = root.join("docs/studies.md");
+        let mut docs = if full {
+            header
+        } else {
+            std::fs::read_to_string(&docs_file).unwrap_or(header)
+        };
+        for (section, number, wall_s, _) in &sections {
+            let png = format!("{}.png", section.figure);
+            std::fs::copy(out.join(section.name).join(&png), figs.join(&png))
+                .with_context(|| format!("copying {png} into docs/figures"))?;
+            let text = render_section(section, *number, *wall_s, "figures", false, &root);
+            docs = if full {
+                docs + &text + "\n"
+            } else {
+                splice_section(&docs, section.name, &text)
+            };
+        }
+        std::fs::write(&docs_file, docs.trim_end().to_string() + "\n")?;
+        println!("wrote docs/studies.md and docs/figures/study_*.png");
+    }
+    println!("outputs in {} ({total_s:.1} s in all)", out.display());
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_is_first_axis_slowest() {
+        let s = json!({"axes": [
+            {"path": "a", "values": [1, 2]},
+            {"path": "b", "values": ["x", "y", "z"]}
+        ]});
+        let g = expand(&s).unwrap();
+        assert_eq!(g.len(), 6);
+        assert_eq!(g[1], vec![("a".into(), json!(1)), ("b".into(), json!("y"))]);
+        assert_eq!(g[3][0].1, json!(2));
+    }
+
+    #[test]
+    fn splicing_replaces_only_the_named_section() {
+        let doc = format!(
+            "head\n{}\nold a\n{}\n{}\nold b\n{}\n",
+            begin_marker("a"),
+            end_marker("a"),
+            begin_marker("b"),
+            end_marker("b")
+        );
+        let new = format!("{}\nnew a\n{}\n", begin_marker("a"), end_marker("a"));
+        let out = splice_section(&doc, "a", &new);
+        assert!(out.contains("new a") && !out.contains("old a") && out.contains("old b"));
+        assert!(out.starts_with("head\n"));
+        let appended = splice_section("head\n", "c", "C\n");
+        assert!(appended.ends_with("C\n"));
+    }
+}

@@ -462,9 +462,12 @@ fn render_markdown(
     let limit = main.trace.u_limit.unwrap_or(f64::NAN);
     let _ = writeln!(
         s,
-        "| control inputs are bounded, within ±400 mrad | max \\|u_i\\| = **{umax:.1} mrad** (limit ±{limit} mrad); saturated fraction of samples {:.4}; last saturated sample at {} | {} |",
+        "| control inputs are bounded, within ±400 mrad | max \\|u_i\\| = **{umax:.1} mrad** (limit ±{limit} mrad); saturated fraction of samples {:.4}; {} | {} |",
         main.num("control.saturated_fraction"),
-        fmt_opt(last_saturation(&main.trace), "s"),
+        last_saturation(&main.trace).map_or_else(
+            || "no sample saturated".to_string(),
+            |t| format!("last saturated sample at {t:.2} s")
+        ),
         yes(umax <= limit)
     );
     let _ = writeln!(

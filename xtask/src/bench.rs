@@ -5,7 +5,7 @@
 //! - the paper scenario as a whole process (parse, simulate, write trace.csv and
 //!   summary.json), median of several runs, and its real-time factor;
 //! - the per-agent-step cost of the runner for N = 6, 100, 10⁴, 10⁵ followers on one thread
-//!   (random sparse digraphs with mean in-degree 3, the swarm scenario's team), and on two
+//!   (random sparse DAGs with mean in-degree 3, the swarm scenario's team and graph), and on two
 //!   threads for the large teams, with the parallel efficiency and a check that one and two
 //!   threads give byte-identical outputs;
 //! - the bare cost of the basis evaluation plus the θ̂ update from the criterion bench
@@ -109,6 +109,10 @@ fn team_scenario(swarm: &Value, n: usize, samples: usize) -> Value {
     let period = s["sample_period"].as_f64().unwrap_or(1e-3);
     s["name"] = json!(format!("bench-n{n}"));
     s["graph"]["generator"]["followers"] = json!(n);
+    if s["graph"]["generator"].get("extra_edges").is_some() {
+        // mean in-degree 3 as in the swarm, within what a DAG on n followers can hold
+        s["graph"]["generator"]["extra_edges"] = json!((2 * n).min(n * (n + 1) / 2 - n));
+    }
     s["horizon"] = json!(samples as f64 * period);
     s["metrics"]["after"] = json!(0.0);
     let agents: Vec<usize> = [1, 2, 10, 100, 1000, 10_000]

@@ -7,9 +7,10 @@ use crate::spectral::{self, BlockIndex, Work};
 use crate::structure::{components, reach_from};
 
 /// Default dense size limit: matrices of up to this many rows (N + 1) get the dense spectral
-/// fields. Chosen from measurements (see `docs/theory.md`): at this size the whole check
-/// takes well under a second in a release build.
-pub const DEFAULT_DENSE_LIMIT: usize = 1000;
+/// fields. Chosen from measurements (`docs/performance.md`, release build, 2-core machine):
+/// the full certificate of a random digraph costs 73 ms at 250 nodes, 0.30 s at 500 and 1.8 s
+/// at 1000, so 500 keeps `graph check` well under a second; `--dense-limit` raises it.
+pub const DEFAULT_DENSE_LIMIT: usize = 500;
 
 /// Tolerance on a normalised row sum being 1 (the rows are exact up to rounding).
 pub const ROW_SUM_TOL: f64 = 1e-12;

@@ -159,11 +159,7 @@ fn numpy_peer(root: &Path, horizon: f64) -> Option<f64> {
 pub fn bench(opts: &Options) -> Result<()> {
     let root = workspace_root();
     let bin = build_cli(&opts.cli_profile)?;
-    let out = if opts.out.is_absolute() {
-        opts.out.clone()
-    } else {
-        root.join(&opts.out)
-    };
+    let out = crate::util::out_dir(&root, &opts.out);
     std::fs::create_dir_all(&out)?;
     let read = |name: &str| -> Result<Value> {
         let p = root.join("scenarios").join(name);

@@ -141,17 +141,20 @@ fn run_one(
     })
 }
 
-/// Time of the last sample at which any input sat on its limit (None: never).
+/// Whether any input sat on its limit at recorded sample `k`.
+fn saturated_at(trace: &Trace, limit: f64, k: usize) -> bool {
+    trace
+        .agents
+        .iter()
+        .any(|a| a.u.get(k).is_some_and(|u| u.abs() >= limit * (1.0 - 1e-12)))
+}
+
+/// Time of the last recorded sample at which any input sat on its limit (None: never).
 fn last_saturation(trace: &Trace) -> Option<f64> {
     let limit = trace.u_limit?;
     (0..trace.len())
         .rev()
-        .find(|&k| {
-            trace
-                .agents
-                .iter()
-                .any(|a| a.u.get(k).is_some_and(|u| u.abs() >= limit * (1.0 - 1e-12)))
-        })
+        .find(|&k| saturated_at(trace, limit, k))
         .map(|k| trace.t[k])
 }
 
@@ -159,12 +162,7 @@ fn last_saturation(trace: &Trace) -> Option<f64> {
 fn first_saturation(trace: &Trace) -> Option<f64> {
     let limit = trace.u_limit?;
     (0..trace.len())
-        .find(|&k| {
-            trace
-                .agents
-                .iter()
-                .any(|a| a.u.get(k).is_some_and(|u| u.abs() >= limit * (1.0 - 1e-12)))
-        })
+        .find(|&k| saturated_at(trace, limit, k))
         .map(|k| trace.t[k])
 }
 
@@ -189,11 +187,7 @@ pub fn reproduce(opts: &Options) -> Result<()> {
     let bin = build_cli(&opts.cli_profile)?;
     // timed from here: the build is cargo's business (a no-op once built)
     let started = Instant::now();
-    let out = if opts.out.is_absolute() {
-        opts.out.clone()
-    } else {
-        root.join(&opts.out)
-    };
+    let out = crate::util::out_dir(&root, &opts.out);
     if out.exists() {
         // a previous report: start clean so no stale file survives
         std::fs::remove_dir_all(&out).with_context(|| format!("clearing {}", out.display()))?;

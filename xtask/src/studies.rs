@@ -504,11 +504,7 @@ pub fn studies(opts: &Options) -> Result<()> {
     let root = workspace_root();
     let bin = build_cli(&opts.cli_profile)?;
     let started = Instant::now();
-    let out = if opts.out.is_absolute() {
-        opts.out.clone()
-    } else {
-        root.join(&opts.out)
-    };
+    let out = crate::util::out_dir(&root, &opts.out);
     let names: Vec<&str> = match &opts.only {
         Some(n) if STUDIES.contains(&n.as_str()) => vec![n.as_str()],
         Some(n) => bail!("no study named `{n}` (studies: {})", STUDIES.join(", ")),

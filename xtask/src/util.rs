@@ -1,6 +1,7 @@
-//! Small helpers shared by the tasks: JSON files in and out, with the path in every error.
+//! Small helpers shared by the tasks: JSON files in and out, with the path in every error, and
+//! output folders.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use serde_json::Value;
@@ -16,4 +17,14 @@ pub fn read_json(path: &Path) -> Result<Value> {
 pub fn write_json(path: &Path, v: &Value) -> Result<()> {
     let text = serde_json::to_string_pretty(v)?;
     std::fs::write(path, text + "\n").with_context(|| format!("writing {}", path.display()))
+}
+
+/// An output folder given on the command line: relative paths are relative to the workspace
+/// root (so `--out target/x` means the same from any directory).
+pub fn out_dir(root: &Path, out: &Path) -> PathBuf {
+    if out.is_absolute() {
+        out.to_path_buf()
+    } else {
+        root.join(out)
+    }
 }

@@ -3,24 +3,14 @@
 //! are the run's numbers. The `synctrack` binary is the one `cargo test` has already built
 //! (`--cli-profile dev`), so the test does not pay for a release build.
 
+mod common;
+
+use common::png_size;
+
 use std::path::Path;
 use std::process::Command;
 
 use serde_json::Value;
-
-fn png_size(path: &Path) -> (u32, u32) {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(
-        &bytes[..8],
-        b"\x89PNG\r\n\x1a\n",
-        "{} is not a PNG",
-        path.display()
-    );
-    // IHDR is the first chunk: width and height are big-endian u32 at bytes 16..24
-    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
-    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
-    (w, h)
-}
 
 #[test]
 fn quick_reproduction_writes_every_output_with_the_runs_numbers() {

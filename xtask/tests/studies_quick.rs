@@ -6,6 +6,10 @@
 //! `docs/` alone. The `synctrack` binary is the one `cargo test` has already built
 //! (`--cli-profile dev`).
 
+mod common;
+
+use common::png_size;
+
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -17,19 +21,6 @@ const STUDIES: [&str; 4] = ["sample-rate", "gains", "topology", "delay-loss"];
 fn read_json(path: &Path) -> Value {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn png_size(path: &Path) -> (u32, u32) {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(
-        &bytes[..8],
-        b"\x89PNG\r\n\x1a\n",
-        "{} is not a PNG",
-        path.display()
-    );
-    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
-    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
-    (w, h)
 }
 
 /// docs/studies.md and docs/figures/study_*.png, as bytes (absent files included).

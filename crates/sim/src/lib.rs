@@ -11,7 +11,7 @@
 //!   of agents; one pass per sample runs gather → control → adapt → integrate → measure for
 //!   every agent, in parallel (rayon) above a size threshold. No allocation in the step.
 //!   The module docs give the order of operations within a sample.
-//! - [`reference`]: the [`reference::Reference`] trait (the leader's trajectory generator)
+//! - [`mod@reference`]: the [`reference::Reference`] trait (the leader's trajectory generator)
 //!   and the paper's all-pole filter [`reference::FilterReference`].
 //! - [`comm`]: the communication model — CSR neighbour lists ([`comm::Topology`]), per-link
 //!   delays, seeded packet loss with hold-last-value, switching schedules.

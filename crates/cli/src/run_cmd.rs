@@ -133,6 +133,9 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     std::fs::create_dir_all(out)
         .map_err(|e| Failure::Failed(format!("cannot create {}: {e}", out.display())))?;
     write_atomic(out, "trace.csv", |w| write_trace_csv(&outcome.trace, w))?;
+    for w in outcome.run_warnings() {
+        eprintln!("synctrack: warning: {}: {w}", args.scenario.display());
+    }
     let summary = outcome.summary(&scenario);
     let json = summary
         .to_json()

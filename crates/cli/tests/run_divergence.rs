@@ -73,3 +73,39 @@ fn leaving_the_envelope_stops_at_the_first_crossing_and_keeps_the_rows() {
         .collect();
     assert_eq!(names.len(), 2, "{names:?}");
 }
+
+/// A run that stays inside the envelope but sits on its input limits is not stopped, but
+/// says it has probably lost tracking: in summary.json's `warnings` and on stderr. The
+/// warning's percentage is the summary's own `saturated_fraction_after`, and the 1 kHz
+/// paper run (no saturation after its transient) has no such warning.
+#[test]
+fn heavy_saturation_after_the_transient_is_a_warning_not_a_divergence() {
+    let mut v = scenario("paper.json");
+    v["horizon"] = json!(3.0);
+    v["metrics"]["after"] = json!(1.0);
+    v["sample_period"] = json!(0.002); // 500 Hz: see docs/studies.md, sample-rate
+    let file = write("slow.json", &v);
+    let out = fresh("slow");
+    let o = run(&file, &out, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary = read_summary(&out);
+    assert_eq!(summary["status"], json!("ok"));
+    let frac = summary["control"]["saturated_fraction_after"]
+        .as_f64()
+        .unwrap();
+    assert!(frac > 0.1, "the 500 Hz loop saturates: {frac}");
+    let warnings = summary["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    let w = warnings[0].as_str().unwrap();
+    assert!(
+        w.contains(&format!("{:.1} %", 100.0 * frac)) && w.contains("lost tracking"),
+        "{w}"
+    );
+    assert!(stderr(&o).contains("lost tracking"));
+
+    v["sample_period"] = json!(0.001);
+    let file = write("paper-3s.json", &v);
+    let out = fresh("paper-3s");
+    assert_eq!(run(&file, &out, &[]).status.code(), Some(0));
+    assert_eq!(read_summary(&out)["warnings"], json!([]));
+}

@@ -130,7 +130,8 @@ pub struct Summary {
     pub internal: InternalStats,
     /// Theorem 1 per topology.
     pub topology: Vec<TopologySummary>,
-    /// Warnings raised while loading the scenario.
+    /// Warnings raised while loading the scenario, then warnings about the run (heavy input
+    /// saturation after `metrics.after`, see `RunOutcome::run_warnings`).
     pub warnings: Vec<String>,
     /// Timing (varies between equal runs).
     pub performance: Performance,

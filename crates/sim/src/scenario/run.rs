@@ -65,11 +65,40 @@ impl RunOutcome {
             self.metrics.clone(),
             self.error.as_ref(),
             scenario.topology.clone(),
-            scenario.warnings.clone(),
+            scenario
+                .warnings
+                .iter()
+                .cloned()
+                .chain(self.run_warnings())
+                .collect(),
             perf,
         )
     }
+
+    /// Warnings about the run itself, for `summary.json` and stderr. A run that stays inside
+    /// the flight envelope is not stopped, but one whose inputs sit on their limits much of
+    /// the time after `metrics.after` has most likely lost tracking (a sample rate too slow
+    /// for the gains, see `docs/studies.md`), and says so.
+    pub fn run_warnings(&self) -> Vec<String> {
+        let frac = self.metrics.control.saturated_fraction_after;
+        if self.error.is_none() && frac > SATURATION_WARNING {
+            vec![format!(
+                "inputs on their limits in {:.1} % of the samples after t = {} s: the loop has \
+                 probably lost tracking (max error {:.3e} m)",
+                100.0 * frac,
+                self.metrics.tracking.after,
+                self.metrics.tracking.max_abs_error
+            )]
+        } else {
+            Vec::new()
+        }
+    }
 }
+
+/// Fraction of saturated input samples after `metrics.after` above which a completed run
+/// carries a warning. The paper scenario has 0; its 850 Hz variant, which no longer tracks,
+/// has 0.16.
+pub const SATURATION_WARNING: f64 = 0.1;
 
 impl Scenario {
     /// The run settings this scenario implies.

@@ -19,6 +19,7 @@ mod gains;
 mod sample_rate;
 mod topology;
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -104,7 +105,7 @@ impl Ctx {
 
     /// Write the sweep file as `DIR/NAME.sweep.json`, run it with `synctrack sweep --jobs 2`
     /// into `DIR/runs`, and read back one record per run, in the order of the grid (the first
-    /// axis slowest). Fails unless the manifest's runs are the grid's points and every run is
+    /// axis slowest, as the sweep crate expands it). Fails unless every run is
     /// recorded exactly once.
     pub fn run_sweep(&self, name: &str, sweep: &Value) -> Result<Sweep> {
         let file = self.dir.join(format!("{name}.sweep.json"));
@@ -128,51 +129,26 @@ impl Ctx {
                 String::from_utf8_lossy(&output.stderr).trim()
             );
         }
-        let grid = expand(sweep)?;
-        let manifest = read_json(&dir.join("sweep.json"))?;
-        let runs = manifest["runs"]
-            .as_array()
-            .context("sweep.json has no `runs` list")?;
-        if runs.len() != grid.len() {
-            bail!(
-                "{name}: the manifest lists {} runs, the sweep file has {} grid points",
-                runs.len(),
-                grid.len()
-            );
-        }
-        let results = dir.join("results.jsonl");
-        let text = std::fs::read_to_string(&results)
-            .with_context(|| format!("reading {}", results.display()))?;
-        let mut by_id: Map<String, Value> = Map::new();
-        for (n, line) in text.lines().enumerate() {
-            let v: Value = serde_json::from_str(line)
-                .with_context(|| format!("{} line {}", results.display(), n + 1))?;
-            let id = v["run"]
-                .as_str()
-                .with_context(|| format!("{} line {}: no `run` id", results.display(), n + 1))?
-                .to_string();
-            if by_id.insert(id.clone(), v).is_some() {
+        // The sweep crate's own expansion gives the runs in grid order (first axis slowest)
+        // with their ids; its reader skips a torn last line.
+        let plan = synctrack_sweep::Sweep::from_file(&file).map_err(|e| anyhow!("{e}"))?;
+        let results = dir.join(synctrack_sweep::RESULTS_FILE);
+        let mut by_id: BTreeMap<String, Value> = BTreeMap::new();
+        for r in synctrack_sweep::read_results(&results).map_err(|e| anyhow!("{e}"))? {
+            let id = r.run.clone();
+            if by_id.insert(id.clone(), serde_json::to_value(r)?).is_some() {
                 bail!("{}: run {id} is recorded twice", results.display());
             }
         }
-        let mut records = Vec::with_capacity(grid.len());
-        for (k, (entry, point)) in runs.iter().zip(&grid).enumerate() {
-            let id = entry["run"]
-                .as_str()
-                .with_context(|| format!("sweep.json: runs[{k}] has no id"))?;
-            for (path, want) in point {
-                let got = &entry["params"][path.as_str()];
-                if !same_value(got, want) {
-                    bail!("{name}: run {id} has {path} = {got}, the grid point {k} has {want}");
-                }
-            }
+        let mut records = Vec::with_capacity(plan.runs().len());
+        for run in plan.runs() {
             let v = by_id
-                .remove(id)
-                .with_context(|| format!("{}: run {id} is missing", results.display()))?;
+                .remove(run.id())
+                .with_context(|| format!("{}: run {} is missing", results.display(), run.id()))?;
             records.push(Record::from_line(v)?);
         }
         if let Some(id) = by_id.keys().next() {
-            bail!("{}: run {id} is not in the manifest", results.display());
+            bail!("{}: run {id} is not in the sweep", results.display());
         }
         Ok(Sweep {
             records,
@@ -190,37 +166,6 @@ impl Ctx {
             &self.dir.join(format!("{file}.svg")),
         )
         .map_err(|e| anyhow!("{e}"))
-    }
-}
-
-/// The grid of a sweep file: every point as `(path, value)` pairs, first axis slowest.
-fn expand(sweep: &Value) -> Result<Vec<Vec<(String, Value)>>> {
-    let mut grid: Vec<Vec<(String, Value)>> = vec![Vec::new()];
-    for axis in sweep["axes"].as_array().context("sweep file has no axes")? {
-        let path = axis["path"].as_str().context("axis without a path")?;
-        let values = axis["values"].as_array().context("axis without values")?;
-        grid = grid
-            .into_iter()
-            .flat_map(|point| {
-                values.iter().map(move |v| {
-                    let mut p = point.clone();
-                    p.push((path.to_string(), v.clone()));
-                    p
-                })
-            })
-            .collect();
-    }
-    Ok(grid)
-}
-
-/// Equal JSON values, numbers to a relative 1e-12 (a float may come back a last bit off).
-fn same_value(a: &Value, b: &Value) -> bool {
-    match (a, b) {
-        (Value::Number(x), Value::Number(y)) => match (x.as_f64(), y.as_f64()) {
-            (Some(x), Some(y)) => (x - y).abs() <= 1e-12 * x.abs().max(y.abs()),
-            _ => x == y,
-        },
-        _ => a == b,
     }
 }
 
@@ -608,16 +553,27 @@ pub fn studies(opts: &Options) -> Result<()> {
 mod tests {
     use super::*;
 
+    /// `Ctx::run_sweep` reads records back in the sweep crate's expansion order, which the
+    /// studies' tables and figures rely on: first axis slowest.
     #[test]
     fn grid_is_first_axis_slowest() {
-        let s = json!({"axes": [
-            {"path": "a", "values": [1, 2]},
-            {"path": "b", "values": ["x", "y", "z"]}
-        ]});
-        let g = expand(&s).unwrap();
+        let dir = std::env::temp_dir().join(format!("xtask-grid-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("grid.sweep.json");
+        let sweep = json!({
+            "base": {"a": 0, "b": ""},
+            "axes": [
+                {"path": "a", "values": [1, 2]},
+                {"path": "b", "values": ["x", "y", "z"]}
+            ]
+        });
+        std::fs::write(&file, sweep.to_string()).unwrap();
+        let plan = synctrack_sweep::Sweep::from_file(&file).unwrap();
+        let g: Vec<_> = plan.runs().iter().map(|r| r.params().clone()).collect();
         assert_eq!(g.len(), 6);
-        assert_eq!(g[1], vec![("a".into(), json!(1)), ("b".into(), json!("y"))]);
-        assert_eq!(g[3][0].1, json!(2));
+        assert_eq!((&g[1]["a"], &g[1]["b"]), (&json!(1), &json!("y")));
+        assert_eq!(g[3]["a"], json!(2));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

@@ -16,11 +16,11 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
 
+use crate::util::{run_scenario, write_json};
 use crate::{build_cli, workspace_root};
 
 /// Options of the task.
@@ -47,29 +47,16 @@ fn run(bin: &Path, scenario: &Value, dir: &Path, threads: Option<usize>) -> Resu
         std::fs::remove_dir_all(dir)?;
     }
     let file = dir.with_extension("json");
-    std::fs::write(&file, serde_json::to_string_pretty(scenario)?)?;
-    let mut cmd = Command::new(bin);
-    cmd.arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(dir)
-        .arg("--quiet");
-    if let Some(n) = threads {
-        cmd.env("RAYON_NUM_THREADS", n.to_string());
+    write_json(&file, scenario)?;
+    let env: Vec<(&str, String)> = threads
+        .map(|n| ("RAYON_NUM_THREADS", n.to_string()))
+        .into_iter()
+        .collect();
+    let r = run_scenario(bin, &file, dir, &[], &env)?;
+    if r.exit_code != 0 {
+        bail!("`synctrack run {}` failed: {}", file.display(), r.stderr);
     }
-    let start = Instant::now();
-    let output = cmd
-        .output()
-        .with_context(|| format!("running {}", bin.display()))?;
-    let wall_s = start.elapsed().as_secs_f64();
-    if !output.status.success() {
-        bail!(
-            "`synctrack run {}` failed: {}",
-            file.display(),
-            String::from_utf8_lossy(&output.stderr)
-        );
-    }
-    let summary: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json"))?)?;
+    let (wall_s, summary) = (r.wall_s, r.summary);
     Ok(Run {
         wall_s,
         summary,

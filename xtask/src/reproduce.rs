@@ -14,7 +14,7 @@ use synctrack_report::{
     FigureOptions, Trace, error_comparison_figure, max_abs_error, read_trace_csv,
 };
 
-use crate::util::{read_json, write_json};
+use crate::util::{read_json, run_scenario, write_json, yes};
 use crate::{build_cli, workspace_root};
 
 /// Options of the task.
@@ -107,37 +107,19 @@ fn run_one(
 ) -> Result<RunResult> {
     let file = out.join("scenarios").join(format!("{name}.json"));
     write_json(&file, scenario)?;
-    let mut cmd = Command::new(bin);
-    cmd.arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(dir)
-        .arg("--quiet");
-    if plots {
-        cmd.arg("--plots");
-    }
-    let start = Instant::now();
-    let output = cmd
-        .output()
-        .with_context(|| format!("running {}", bin.display()))?;
-    let wall_s = start.elapsed().as_secs_f64();
-    let exit_code = output.status.code().unwrap_or(-1);
-    let stderr = String::from_utf8_lossy(&output.stderr).trim().to_string();
-    if exit_code == 2 || exit_code < 0 {
-        bail!("`synctrack run` rejected the {name} scenario (exit {exit_code}): {stderr}");
-    }
-    let summary = read_json(&dir.join("summary.json"))?;
+    let run = run_scenario(bin, &file, dir, if plots { &["--plots"] } else { &[] }, &[])
+        .with_context(|| format!("the {name} scenario"))?;
     let mut trace = read_trace_csv(&dir.join("trace.csv")).map_err(|e| anyhow::anyhow!("{e}"))?;
     // trace.csv carries no saturation limit; the scenario does
     trace.u_limit = lookup(scenario, "controller.u_max").and_then(Value::as_f64);
     Ok(RunResult {
         name,
         what,
-        exit_code,
-        stderr,
-        summary,
+        exit_code: run.exit_code,
+        stderr: run.stderr,
+        summary: run.summary,
         trace,
-        wall_s,
+        wall_s: run.wall_s,
     })
 }
 
@@ -576,10 +558,6 @@ fn sample_rate_note(main: &RunResult, slow: &RunResult, k: f64, period: f64) -> 
         c(phi, 2.0 * period),
         1e3 * 2.0 / (G_TRIM * (k + phi / 2.0)),
     )
-}
-
-fn yes(b: bool) -> &'static str {
-    if b { "yes" } else { "**no**" }
 }
 
 const WHY_SECTION: &str = "

@@ -298,10 +298,7 @@ pub fn finite(v: f64) -> Value {
     if v.is_finite() { json!(v) } else { Value::Null }
 }
 
-/// "yes" / "**no**".
-pub fn yes(b: bool) -> &'static str {
-    if b { "yes" } else { "**no**" }
-}
+pub use crate::util::yes;
 
 /// The result of one study: its report section and its table as JSON.
 pub struct Section {

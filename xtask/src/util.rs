@@ -2,8 +2,10 @@
 //! output folders.
 
 use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use serde_json::Value;
 
 /// Read and parse a JSON file.
@@ -27,4 +29,63 @@ pub fn out_dir(root: &Path, out: &Path) -> PathBuf {
     } else {
         root.join(out)
     }
+}
+
+/// A markdown verdict cell.
+pub fn yes(b: bool) -> &'static str {
+    if b { "yes" } else { "**no**" }
+}
+
+/// One finished `synctrack run`: its exit code (0, or 1 when it diverged), stderr, the
+/// whole-process wall time and summary.json.
+pub struct ScenarioRun {
+    /// Exit code.
+    pub exit_code: i32,
+    /// stderr, trimmed.
+    pub stderr: String,
+    /// Wall time of the process (s).
+    pub wall_s: f64,
+    /// `DIR/summary.json`.
+    pub summary: Value,
+}
+
+/// `synctrack run FILE --out DIR --quiet [extra args]` with `env` set. Exit 2 (the file was
+/// rejected) or a signal is an error; exit 1 (a divergence, outputs kept) is returned.
+pub fn run_scenario(
+    bin: &Path,
+    file: &Path,
+    dir: &Path,
+    extra: &[&str],
+    env: &[(&str, String)],
+) -> Result<ScenarioRun> {
+    let mut cmd = Command::new(bin);
+    cmd.arg("run")
+        .arg(file)
+        .arg("--out")
+        .arg(dir)
+        .arg("--quiet")
+        .args(extra);
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    let start = Instant::now();
+    let output = cmd
+        .output()
+        .with_context(|| format!("running {}", bin.display()))?;
+    let wall_s = start.elapsed().as_secs_f64();
+    let exit_code = output.status.code().unwrap_or(-1);
+    let stderr = String::from_utf8_lossy(&output.stderr).trim().to_string();
+    if exit_code == 2 || exit_code < 0 {
+        bail!(
+            "`synctrack run {}` rejected it (exit {exit_code}): {stderr}",
+            file.display()
+        );
+    }
+    let summary = read_json(&dir.join("summary.json"))?;
+    Ok(ScenarioRun {
+        exit_code,
+        stderr,
+        wall_s,
+        summary,
+    })
 }

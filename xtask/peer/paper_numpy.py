@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """An independent, plain-numpy implementation of the paper scenario.
 
-It follows ../shared/notes/paper-scenario.md and the X-Cell 50 model in docs/model.md line by
+It follows docs/paper-scenario.md and the X-Cell 50 model in docs/model.md line by
 line, vectorised over the agents, with no code shared with the Rust crates. It serves two
 purposes:
 

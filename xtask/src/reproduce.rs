@@ -392,7 +392,7 @@ fn render_markdown(
     );
     let _ = writeln!(
         s,
-        "`scenarios/paper.json`, defined in `docs/scenarios.md` after `shared/notes/paper-scenario.md`.\n"
+        "`scenarios/paper.json`, defined in [docs/paper-scenario.md](paper-scenario.md).\n"
     );
     if quick {
         let _ = writeln!(

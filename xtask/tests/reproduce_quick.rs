@@ -1,5 +1,5 @@
 //! `cargo xtask reproduce-paper --quick` end to end, as CI runs it: every output named in
-//! `shared/notes/interfaces.md` exists, the figures are real images, and the report's numbers
+//! `docs/interfaces.md` exists, the figures are real images, and the report's numbers
 //! are the run's numbers. The `synctrack` binary is the one `cargo test` has already built
 //! (`--cli-profile dev`), so the test does not pay for a release build.
 

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use clap::Args;
 use synctrack_sim::observe::{Observer, Sample};
 use synctrack_sim::output::write_trace_csv;
-use synctrack_sim::scenario::Scenario;
+use synctrack_sim::scenario::{Registry, Scenario};
 
 use crate::Failure;
 
@@ -103,15 +103,15 @@ fn write_atomic(
 }
 
 /// `synctrack run`.
-pub fn run(args: RunArgs) -> Result<(), Failure> {
-    let scenario = Scenario::load(&args.scenario).map_err(bad_input)?;
+pub fn run(args: RunArgs, registry: &Registry) -> Result<(), Failure> {
+    let scenario = Scenario::load_with(&args.scenario, registry).map_err(bad_input)?;
     if args.out.exists() && !args.out.is_dir() {
         return Err(bad_input(format!(
             "--out {}: exists and is not a folder",
             args.out.display()
         )));
     }
-    for w in &scenario.warnings {
+    for w in scenario.warnings() {
         eprintln!("synctrack: warning: {}: {w}", args.scenario.display());
     }
     let mut progress = ProgressLine {
@@ -136,7 +136,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     for w in outcome.run_warnings() {
         eprintln!("synctrack: warning: {}: {w}", args.scenario.display());
     }
-    let summary = outcome.summary(&scenario);
+    let summary = scenario.summary(&outcome);
     let json = summary
         .to_json()
         .map_err(|e| Failure::Failed(format!("summary.json: {e}")))?;
@@ -178,8 +178,8 @@ fn write_figures(trace: &synctrack_sim::Trace, out: &Path) -> Result<(), Failure
 }
 
 /// `synctrack schema`.
-pub fn schema(_args: SchemaArgs) -> Result<(), Failure> {
-    let text = serde_json::to_string_pretty(&Scenario::json_schema())
+pub fn schema(_args: SchemaArgs, registry: &Registry) -> Result<(), Failure> {
+    let text = serde_json::to_string_pretty(&registry.json_schema())
         .map_err(|e| Failure::Failed(e.to_string()))?;
     println!("{text}");
     Ok(())

@@ -9,7 +9,7 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::Value;
 use synctrack_sim::SimError;
-use synctrack_sim::scenario::Scenario;
+use synctrack_sim::scenario::{Registry, Scenario};
 use synctrack_sweep::{
     Executor, Observer, Plan, RESULTS_FILE, RunFailure, RunOptions, RunRecord, Shard, Sweep,
     SweepError, merge, run_sweep,
@@ -70,11 +70,11 @@ struct MergeArgs {
 }
 
 /// `synctrack sweep`.
-pub fn main(args: SweepArgs) -> Result<(), Failure> {
+pub fn main(args: SweepArgs, registry: &Registry) -> Result<(), Failure> {
     match args.command {
-        Some(SweepCommand::Run(run)) => run_cmd(run),
+        Some(SweepCommand::Run(run)) => run_cmd(run, registry),
         Some(SweepCommand::Merge(m)) => merge_cmd(m),
-        None => run_cmd(args.run),
+        None => run_cmd(args.run, registry),
     }
 }
 
@@ -86,7 +86,7 @@ fn sweep_failure(e: SweepError) -> Failure {
     }
 }
 
-fn run_cmd(args: SweepRunArgs) -> Result<(), Failure> {
+fn run_cmd(args: SweepRunArgs, registry: &Registry) -> Result<(), Failure> {
     let (Some(file), Some(out)) = (args.sweep, args.out) else {
         return Err(Failure::BadInput(
             "sweep: SWEEP and --out DIR are required".into(),
@@ -106,6 +106,7 @@ fn run_cmd(args: SweepRunArgs) -> Result<(), Failure> {
     };
     let executor = SimExecutor {
         origin: file.display().to_string(),
+        registry: registry.clone(),
     };
     let mut progress = Progress::new(args.quiet);
     let outcome = run_sweep(&sweep, &executor, &options, &mut progress);
@@ -244,14 +245,17 @@ impl Observer for Progress {
 /// record's `timing`; a diverged run is a record with its error and the summary up to then.
 struct SimExecutor {
     origin: String,
+    registry: Registry,
 }
 
 impl SimExecutor {
     fn scenario(&self, value: &Value) -> Result<Scenario, String> {
-        Scenario::from_value(value.clone(), &self.origin).map_err(|e| match e {
-            SimError::Scenario { field, .. } => field.to_string(),
-            other => other.to_string(),
-        })
+        Scenario::from_value_with(value.clone(), &self.origin, &self.registry).map_err(
+            |e| match e {
+                SimError::Scenario { field, .. } => field.to_string(),
+                other => other.to_string(),
+            },
+        )
     }
 }
 
@@ -269,7 +273,7 @@ impl Executor for SimExecutor {
                 RunFailure::failed(e.to_string())
             }
         })?;
-        let summary = serde_json::to_value(outcome.summary(&scenario))
+        let summary = serde_json::to_value(scenario.summary(&outcome))
             .map_err(|e| RunFailure::failed(format!("cannot encode the summary: {e}")))?;
         match &outcome.error {
             None => Ok(summary),

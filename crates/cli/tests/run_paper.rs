@@ -8,7 +8,7 @@ mod run_common;
 use run_common::*;
 use serde_json::json;
 
-/// X-Cell 50 constants from shared/notes/model.md (the default table).
+/// X-Cell 50 constants from docs/model.md (the default table).
 const A: [f64; 15] = [
     -17.67, -0.1, -0.1, 5.31e-4, 1.5364e-2, 2.82e-7, 1.632e-5, -13.92, -0.7, -0.0028, -0.0028,
     434.88, -800.0, -0.1, -65.0,

@@ -82,7 +82,7 @@ fn run(
         if t >= 20.0 {
             worst_late = worst_late.max((x[0] - reference[0]).abs());
         }
-        theta_max = theta_max.max(out.theta_norm);
+        theta_max = theta_max.max(law.theta().iter().map(|v| v * v).sum::<f64>().sqrt());
         law.adapt(dt);
         x = rk4(x, out.u, g, dt);
     }

@@ -17,16 +17,15 @@ pub struct Observation<'a> {
 }
 
 /// What the law reports about the sample it just computed (recorded before adaptation).
+///
+/// A law's own quantities (for the paper's law ‖θ̂‖ and φ̂) are not here: they are its named
+/// diagnostics ([`ControlLaw::diagnostic_names`], [`ControlLaw::diagnostics`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ControlOutput {
     /// Input to apply over the coming period (after saturation).
     pub u: f64,
-    /// Filtered tracking error s_i.
+    /// Filtered tracking error s_i (or the law's own scalar tracking error).
     pub s: f64,
-    /// Euclidean norm of the NN weights θ̂_i (before this sample's adaptation).
-    pub theta_norm: f64,
-    /// Bound estimate φ̂_i (before this sample's adaptation).
-    pub phi_hat: f64,
     /// Whether `u` hit the saturation.
     pub saturated: bool,
 }
@@ -45,12 +44,13 @@ pub enum ReferenceMode {
 /// A per-agent sampled-data control law with its own adaptive state.
 ///
 /// Contract (the runner relies on it; add defaulted methods freely, do not change these
-/// signatures). No I/O, no allocation in `control`/`adapt`.
+/// signatures). No I/O, no allocation in `control`/`adapt`/`diagnostics`.
 ///
-/// Per sample the runner calls [`ControlLaw::control`], records the output, applies `u` over
-/// the period, then calls [`ControlLaw::adapt`] with the period. Everything else is defaulted:
-/// which reference the law wants, its saturation, and its adaptive state (for recording and
-/// checkpointing; laws without one keep the defaults).
+/// Per sample the runner calls [`ControlLaw::control`], then [`ControlLaw::diagnostics`],
+/// records both, applies `u` over the period, then calls [`ControlLaw::adapt`] with the
+/// period. Everything else is defaulted: which reference the law wants, the internal
+/// dimension it checks, its saturation, its named diagnostics and its adaptive state (for
+/// checkpoints and tests; laws without one keep the defaults).
 ///
 /// # Example: a fixed-gain law on the filtered error
 ///
@@ -79,11 +79,12 @@ pub enum ReferenceMode {
 /// let out = law.control(&obs);
 /// assert_eq!((out.s, out.u), (2.5, -7.5));
 /// law.adapt(1e-3);
-/// // Defaults: neighbours' reference, no saturation, no adaptive state.
+/// // Defaults: neighbours' reference, no saturation, no diagnostics, no adaptive state.
 /// assert_eq!(law.reference_mode(), synctrack_control::ReferenceMode::Neighbours);
 /// assert_eq!(law.input_limit(), None);
-/// assert!(law.theta().is_empty());
-/// assert!(law.set_adaptive_state(&[], 0.0).is_err());
+/// assert!(law.diagnostic_names().is_empty());
+/// assert!(law.adaptive_state().is_empty());
+/// assert!(law.set_adaptive_state(&[]).is_err());
 /// ```
 pub trait ControlLaw: Send {
     /// Relative degree ρ the law is built for.
@@ -95,10 +96,12 @@ pub trait ControlLaw: Send {
     fn adapt(&mut self, dt: f64);
 
     /// Which signal the runner must pass as [`Observation::reference`] (default: neighbours).
+    /// Every agent of a team must ask for the same one.
     fn reference_mode(&self) -> ReferenceMode {
         ReferenceMode::Neighbours
     }
-    /// Dimension of the internal state η the law expects, if it checks one.
+    /// Dimension of the internal state η the law expects, if it checks one (the runner
+    /// refuses a plant with another).
     fn internal_dim(&self) -> Option<usize> {
         None
     }
@@ -106,18 +109,28 @@ pub trait ControlLaw: Send {
     fn input_limit(&self) -> Option<f64> {
         None
     }
-    /// Current NN weights θ̂ (empty for laws without them).
-    fn theta(&self) -> &[f64] {
-        &[]
+    /// Names of the per-agent quantities the law publishes at each sample (default none).
+    /// They become trace.csv columns `NAME_i`, `summary.adaptation.max_NAME` and figure
+    /// panels. Names are lower-case identifiers (`[a-z][a-z0-9_]*`) other than the
+    /// runner's own columns (`t`, `y_d`, `y`, `u`, `s`, `eta…`). Called once, before the run.
+    fn diagnostic_names(&self) -> Vec<String> {
+        Vec::new()
     }
-    /// Current bound estimate φ̂ (0 for laws without one).
-    fn phi_hat(&self) -> f64 {
-        0.0
+    /// The diagnostics of the last [`ControlLaw::control`] call (before adaptation), one
+    /// value per name into `out` (`out.len() == diagnostic_names().len()`). Called once per
+    /// agent and sample: allocate nothing.
+    fn diagnostics(&self, out: &mut [f64]) {
+        let _ = out;
     }
-    /// Overwrite the adaptive state (initial conditions, checkpoints, tests).
-    /// `theta.len()` must equal `self.theta().len()`. Default: unsupported.
-    fn set_adaptive_state(&mut self, theta: &[f64], phi_hat: f64) -> Result<(), ControlError> {
-        let _ = (theta, phi_hat);
+    /// The current adaptive state, flattened (empty for laws without one). For the paper's
+    /// law: θ̂ followed by φ̂.
+    fn adaptive_state(&self) -> Vec<f64> {
+        Vec::new()
+    }
+    /// Overwrite the adaptive state (initial conditions, checkpoints, tests) with a vector of
+    /// the layout of [`ControlLaw::adaptive_state`]. Default: unsupported.
+    fn set_adaptive_state(&mut self, state: &[f64]) -> Result<(), ControlError> {
+        let _ = state;
         Err(ControlError::Unsupported("set_adaptive_state"))
     }
 }
@@ -143,13 +156,17 @@ impl<L: ControlLaw + ?Sized> ControlLaw for Box<L> {
     fn input_limit(&self) -> Option<f64> {
         (**self).input_limit()
     }
-    fn theta(&self) -> &[f64] {
-        (**self).theta()
+    fn diagnostic_names(&self) -> Vec<String> {
+        (**self).diagnostic_names()
     }
-    fn phi_hat(&self) -> f64 {
-        (**self).phi_hat()
+    #[inline]
+    fn diagnostics(&self, out: &mut [f64]) {
+        (**self).diagnostics(out);
     }
-    fn set_adaptive_state(&mut self, theta: &[f64], phi_hat: f64) -> Result<(), ControlError> {
-        (**self).set_adaptive_state(theta, phi_hat)
+    fn adaptive_state(&self) -> Vec<f64> {
+        (**self).adaptive_state()
+    }
+    fn set_adaptive_state(&mut self, state: &[f64]) -> Result<(), ControlError> {
+        (**self).set_adaptive_state(state)
     }
 }

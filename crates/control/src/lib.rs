@@ -56,4 +56,4 @@ pub use error::ControlError;
 pub use hurwitz::is_hurwitz;
 pub use law::{ControlLaw, ControlOutput, Observation, ReferenceMode};
 pub use params::{Discretisation, LawVariant, SyncLawParams, ValidSyncLawParams};
-pub use sync_law::SyncLaw;
+pub use sync_law::{DIAGNOSTICS as SYNC_LAW_DIAGNOSTICS, SyncLaw};

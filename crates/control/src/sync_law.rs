@@ -46,6 +46,8 @@ pub struct SyncLaw<A: Approximator + ?Sized> {
     psi: Box<[f64]>,
     z: Box<[f64]>,
     s: f64,
+    /// ‖θ̂‖ at the last `control` call (before adaptation), a diagnostic.
+    theta_norm: f64,
     /// Exponential discretisation: `(T, e^{−γ2σ2T}, (1 − e^{−γ2σ2T})/σ2, e^{−γ1σ1T},
     /// (1 − e^{−γ1σ1T})/σ1)` for the last period seen.
     exp_cache: [f64; 5],
@@ -95,6 +97,7 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
             psi: vec![0.0; l].into_boxed_slice(),
             z: vec![0.0; n].into_boxed_slice(),
             s: 0.0,
+            theta_norm: 0.0,
             exp_cache: [f64::NAN; 5],
         })
     }
@@ -219,11 +222,10 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
         let u_raw = -self.direction * v;
         let u = u_raw.clamp(-self.u_max, self.u_max);
         self.s = s;
+        self.theta_norm = theta_norm2.sqrt();
         ControlOutput {
             u,
             s,
-            theta_norm: theta_norm2.sqrt(),
-            phi_hat: self.phi_hat,
             saturated: u_raw.abs() > self.u_max,
         }
     }
@@ -253,15 +255,53 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
         self.u_max.is_finite().then_some(self.u_max)
     }
 
-    fn theta(&self) -> &[f64] {
+    fn diagnostic_names(&self) -> Vec<String> {
+        DIAGNOSTICS.iter().map(|n| n.to_string()).collect()
+    }
+
+    #[inline]
+    fn diagnostics(&self, out: &mut [f64]) {
+        if let [theta, phi, ..] = out {
+            *theta = self.theta_norm;
+            *phi = self.phi_hat;
+        }
+    }
+
+    fn adaptive_state(&self) -> Vec<f64> {
+        let mut v = self.theta.to_vec();
+        v.push(self.phi_hat);
+        v
+    }
+
+    fn set_adaptive_state(&mut self, state: &[f64]) -> Result<(), ControlError> {
+        match state.split_last() {
+            Some((&phi_hat, theta)) => self.set_weights(theta, phi_hat),
+            None => Err(ControlError::DimensionMismatch {
+                what: "adaptive state (θ̂ then φ̂)",
+                expected: self.theta.len() + 1,
+                got: 0,
+            }),
+        }
+    }
+}
+
+/// The paper law's diagnostics: ‖θ̂_i‖ and φ̂_i, before the sample's adaptation.
+pub const DIAGNOSTICS: [&str; 2] = ["theta_norm", "phi_hat"];
+
+impl<A: Approximator + ?Sized> SyncLaw<A> {
+    /// Current NN weights θ̂ (empty for `no_nn`).
+    pub fn theta(&self) -> &[f64] {
         &self.theta
     }
 
-    fn phi_hat(&self) -> f64 {
+    /// Current bound estimate φ̂.
+    pub fn phi_hat(&self) -> f64 {
         self.phi_hat
     }
 
-    fn set_adaptive_state(&mut self, theta: &[f64], phi_hat: f64) -> Result<(), ControlError> {
+    /// Overwrite θ̂ and φ̂ (initial conditions, checkpoints, tests). `theta.len()` must equal
+    /// `self.theta().len()`; every value finite.
+    pub fn set_weights(&mut self, theta: &[f64], phi_hat: f64) -> Result<(), ControlError> {
         if theta.len() != self.theta.len() {
             return Err(ControlError::DimensionMismatch {
                 what: "theta",

@@ -56,7 +56,7 @@ fn adaptive_state_obeys_the_sigma_modification_bound_over_a_long_run() {
         let mut laws: Vec<_> = (0..3)
             .map(|_| {
                 let mut law = SyncLaw::new(&valid, Arc::clone(&nn), 0).unwrap();
-                law.set_adaptive_state(&theta0, phi0).unwrap();
+                law.set_weights(&theta0, phi0).unwrap();
                 law
             })
             .collect();

@@ -45,9 +45,9 @@ fn build(p: &SyncLawParams) -> (SyncLaw<Fixed>, Arc<Fixed>) {
     });
     let mut law = SyncLaw::new(&p.validate().unwrap(), Arc::clone(&nn), 1).unwrap();
     if !law.theta().is_empty() {
-        law.set_adaptive_state(&[0.1, -0.2], 0.4).unwrap();
+        law.set_weights(&[0.1, -0.2], 0.4).unwrap();
     } else {
-        law.set_adaptive_state(&[], 0.4).unwrap();
+        law.set_weights(&[], 0.4).unwrap();
     }
     (law, nn)
 }
@@ -81,8 +81,16 @@ fn errors_nn_input_and_control_match_hand_computation() {
     assert!((out.u + 6.3).abs() < 1e-14, "{}", out.u);
     assert!(!out.saturated);
     // Reported before adaptation: ‖θ̂‖ = √0.05, φ̂ = 0.4.
-    assert!((out.theta_norm - 0.05f64.sqrt()).abs() < 1e-15);
-    assert_eq!(out.phi_hat, 0.4);
+    let mut diag = [f64::NAN; 2];
+    law.diagnostics(&mut diag);
+    assert_eq!(law.diagnostic_names(), ["theta_norm", "phi_hat"]);
+    assert!((diag[0] - 0.05f64.sqrt()).abs() < 1e-15);
+    assert_eq!(diag[1], 0.4);
+    // The flattened adaptive state is θ̂ then φ̂, and setting it round-trips.
+    assert_eq!(law.adaptive_state(), vec![0.1, -0.2, 0.4]);
+    law.set_adaptive_state(&[0.3, 0.0, 0.1]).unwrap();
+    assert_eq!((law.theta(), law.phi_hat()), (&[0.3, 0.0][..], 0.1));
+    assert!(law.set_adaptive_state(&[]).is_err());
 }
 
 #[test]
@@ -171,7 +179,9 @@ fn no_nn_baseline_drops_the_nn_term_and_never_evaluates_the_basis() {
     let out = law.control(&obs());
     // u = −(k s + φ̂ s/2) = −(6 + 0.6) = −6.6.
     assert!((out.u + 6.6).abs() < 1e-14);
-    assert_eq!(out.theta_norm, 0.0);
+    let mut diag = [f64::NAN; 2];
+    law.diagnostics(&mut diag);
+    assert_eq!(diag[0], 0.0);
     assert_eq!(nn.seen.lock().unwrap().1, 0);
     law.adapt(0.01);
     assert!((law.phi_hat() - 0.488).abs() < 1e-15);
@@ -208,9 +218,9 @@ fn constructor_checks_the_approximator_size_and_state_setter_checks_lengths() {
         "{err}"
     );
     let (mut law, _) = build(&hand_params(10.0, 1.0));
-    assert!(law.set_adaptive_state(&[1.0], 0.0).is_err());
-    assert!(law.set_adaptive_state(&[1.0, f64::NAN], 0.0).is_err());
-    assert!(law.set_adaptive_state(&[1.0, 2.0], f64::INFINITY).is_err());
+    assert!(law.set_weights(&[1.0], 0.0).is_err());
+    assert!(law.set_weights(&[1.0, f64::NAN], 0.0).is_err());
+    assert!(law.set_weights(&[1.0, 2.0], f64::INFINITY).is_err());
     assert_eq!(law.relative_degree(), 3);
     assert_eq!(law.internal_dim(), Some(1));
 }

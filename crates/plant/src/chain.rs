@@ -2,9 +2,11 @@
 //! crates test against.
 
 use nalgebra::{DMatrix, DVector};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{PlantError, invalid};
-use crate::plant::Plant;
+use crate::plant::{EnvelopeViolation, Limit, Plant, first_non_finite};
 
 /// `x_1' = x_2, …, x_ρ' = b0 + Σ_j c_j x_j + g0 (u + d)`, `y = x_1`, no internal dynamics.
 ///
@@ -17,6 +19,62 @@ pub struct ChainOfIntegrators {
     coeffs: Vec<f64>,
     affine: bool,
     g0: f64,
+    /// Envelope: |y| ≤ y_max (infinite by default).
+    y_max: f64,
+}
+
+/// Parameters of [`ChainOfIntegrators`] as a scenario file gives them (plant `chain`):
+/// `y^(ρ) = b0 + Σ_j drift[j] x_{j+1} + g0 (u + d)`, ρ = `drift.len()`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ChainParams {
+    /// Relative degree ρ ≥ 1 (the order of the chain); `drift`, when given, has ρ entries.
+    pub order: usize,
+    /// Constant drift b0 (default 0).
+    #[serde(default)]
+    pub b0: f64,
+    /// Linear drift coefficients `c_1 … c_ρ` on `x_1 … x_ρ` (default all 0: a pure chain).
+    #[serde(default)]
+    pub drift: Option<Vec<f64>>,
+    /// Input gain g0 ≠ 0 (its sign is the control direction).
+    pub g0: f64,
+    /// Envelope |y| ≤ y_max (default: none); a run that leaves it stops as diverged.
+    #[serde(default)]
+    pub y_max: Option<f64>,
+}
+
+impl ChainParams {
+    /// Check the fields (errors name them) and build the plant.
+    pub fn validate(&self) -> Result<ChainOfIntegrators, PlantError> {
+        if self.order == 0 || self.order > 16 {
+            return Err(invalid(
+                "order",
+                format!("must be in 1..=16 (got {})", self.order),
+            ));
+        }
+        let drift = self.drift.clone().unwrap_or_else(|| vec![0.0; self.order]);
+        if drift.len() != self.order {
+            return Err(invalid(
+                "drift",
+                format!(
+                    "needs {} entries, one per state (got {})",
+                    self.order,
+                    drift.len()
+                ),
+            ));
+        }
+        let chain = ChainOfIntegrators::affine(self.b0, drift, self.g0).map_err(|e| match e {
+            PlantError::InvalidParam {
+                field: "coeffs",
+                reason,
+            } => invalid("drift", reason),
+            other => other,
+        })?;
+        match self.y_max {
+            None => Ok(chain),
+            Some(m) => chain.with_output_bound(m),
+        }
+    }
 }
 
 impl ChainOfIntegrators {
@@ -44,7 +102,18 @@ impl ChainOfIntegrators {
             coeffs,
             affine,
             g0,
+            y_max: f64::INFINITY,
         })
+    }
+
+    /// The same chain whose envelope is `|y| ≤ y_max` (`y_max > 0`; infinite by default):
+    /// beyond it the runner stops the run as diverged.
+    pub fn with_output_bound(mut self, y_max: f64) -> Result<Self, PlantError> {
+        if !(y_max > 0.0) {
+            return Err(invalid("y_max", format!("must be > 0 (got {y_max})")));
+        }
+        self.y_max = y_max;
+        Ok(self)
     }
 
     /// b(x) at `x`.
@@ -136,6 +205,16 @@ impl Plant for ChainOfIntegrators {
     fn internal_state(&self, _x: &[f64], _eta: &mut [f64]) {}
     fn control_direction(&self) -> f64 {
         self.g0.signum()
+    }
+    fn envelope_violation(&self, x: &[f64]) -> Option<EnvelopeViolation> {
+        first_non_finite(x).or_else(|| {
+            (x[0].abs() > self.y_max).then(|| EnvelopeViolation {
+                index: 0,
+                quantity: "y".into(),
+                value: x[0],
+                limit: Limit::AbsMax(self.y_max),
+            })
+        })
     }
 }
 

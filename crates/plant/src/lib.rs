@@ -11,7 +11,10 @@
 //!   [`XCell50Params::validate`], which derives the throttle term and the hover [`Trim`].
 //!   Sources and status of every constant: `docs/model.md`.
 //! - [`NormalFormPlant`]: a plant given directly by closures b, g, q.
-//! - [`ChainOfIntegrators`]: `y^(ρ) = b + g0 u` with a closed-form response (a test fixture).
+//! - [`ChainOfIntegrators`]: `y^(ρ) = b0 + Σ c_j x_j + g0 u` with a closed-form response
+//!   (scenario plant `chain`, [`ChainParams`]; also the test fixture).
+//! - [`QuadrotorAltitude`]: the altitude channel of a quadrotor, given only as f, g, h and put
+//!   into normal form automatically (scenario plant `quadrotor_altitude`, [`QuadrotorParams`]).
 //! - [`AutoNormalForm`]: give `ẋ = f(x) + g(x) u`, `y = h(x)` once, generic over num-dual
 //!   numbers ([`ControlAffineSystem`]); the relative degree, `y … y^(ρ-1)`, b and g follow
 //!   by exact automatic differentiation.
@@ -35,17 +38,19 @@ mod disturbance;
 mod error;
 mod generic;
 mod plant;
+mod quadrotor;
 mod uncertainty;
 mod xcell;
 
 pub use auto::{
     AutoNormalForm, ControlAffineSystem, DEFAULT_ZERO_TOLERANCE, MAX_DEPTH, relative_degree_at,
 };
-pub use chain::ChainOfIntegrators;
+pub use chain::{ChainOfIntegrators, ChainParams};
 pub use disturbance::{Disturbance, DisturbanceSpec, MAX_NOISE_COMPONENTS};
 pub use error::PlantError;
 pub use generic::{NoInternal, NormalFormPlant};
 pub use plant::{EnvelopeViolation, Limit, Plant, first_non_finite};
+pub use quadrotor::{Quadrotor, QuadrotorAltitude, QuadrotorParams};
 pub use uncertainty::UncertaintySpec;
 pub use xcell::{Trim, XCell50, XCell50Envelope, XCell50Equations, XCell50Params};
 

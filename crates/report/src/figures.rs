@@ -12,8 +12,8 @@ use crate::render::line_figure;
 use std::path::{Path, PathBuf};
 use synctrack_sim::{AgentSeries, Trace};
 
-/// File stems written by [`write_paper_figures`] (`.png` and `.svg` of each), as fixed in
-/// `interfaces.md`.
+/// File stems written by [`write_paper_figures`] for the paper's law on a plant with an
+/// internal state (`.png` and `.svg` of each), as fixed in `docs/interfaces.md`.
 pub const PAPER_FIGURES: [&str; 4] = [
     "fig2_altitude",
     "fig3_control",
@@ -33,15 +33,37 @@ pub fn control_figure(trace: &Trace, opts: &FigureOptions, png: &Path, svg: &Pat
     line_figure(&control_plot(trace, opts), opts, png, svg)
 }
 
-/// Fig. 4: ‖θ̂_i‖ and, with [`FigureOptions::show_phi`], φ̂_i in a second panel.
+/// Fig. 4: the law's diagnostics, one panel each, as the trace names them. For the paper's
+/// law ‖θ̂_i‖ and, with [`FigureOptions::show_phi`], φ̂_i in a second panel.
 pub fn weights_figure(trace: &Trace, opts: &FigureOptions, png: &Path, svg: &Path) -> Result<()> {
-    let cols: &[Column] = if opts.show_phi {
-        &[Column::Theta, Column::Phi]
-    } else {
-        &[Column::Theta]
-    };
-    check_trace(trace, png, cols)?;
+    if trace.diagnostic_names.is_empty() {
+        return Err(ReportError::InvalidData {
+            path: png.to_path_buf(),
+            reason: "the law publishes no diagnostics to draw".into(),
+        });
+    }
+    let cols: Vec<Column> = shown_diagnostics(trace, opts)
+        .into_iter()
+        .map(Column::Diag)
+        .collect();
+    check_trace(trace, png, &cols)?;
     line_figure(&weights_plot(trace, opts), opts, png, svg)
+}
+
+/// Whether the trace's diagnostics are the paper law's (‖θ̂‖, φ̂).
+fn paper_diagnostics(trace: &Trace) -> bool {
+    trace.diagnostic_names == ["theta_norm", "phi_hat"]
+}
+
+/// Indices of the diagnostics drawn: all, or for the paper's law without
+/// [`FigureOptions::show_phi`] only ‖θ̂‖.
+fn shown_diagnostics(trace: &Trace, opts: &FigureOptions) -> Vec<usize> {
+    let n = trace.diagnostic_names.len();
+    if paper_diagnostics(trace) && !opts.show_phi {
+        vec![0]
+    } else {
+        (0..n).collect()
+    }
 }
 
 /// Fig. 5: the internal states η_i (the main-rotor speed for the helicopter).
@@ -53,6 +75,10 @@ pub fn internal_figure(trace: &Trace, opts: &FigureOptions, png: &Path, svg: &Pa
 /// Writes Figs. 2-5 as `fig2_altitude.png`, ..., `fig5_internal.png` and the `.svg` of each
 /// into `dir` (created if absent), with [`FigureOptions::default`]. Returns the paths written,
 /// each figure's PNG followed by its SVG.
+///
+/// For other laws and plants the set follows the trace: Fig. 4 is `fig4_diagnostics` (one
+/// panel per diagnostic the law names) unless the diagnostics are the paper's, and is left
+/// out for a law without diagnostics; Fig. 5 is left out for a plant without internal state.
 pub fn write_paper_figures(trace: &Trace, dir: &Path) -> Result<Vec<PathBuf>> {
     write_paper_figures_with(trace, dir, &FigureOptions::default())
 }
@@ -68,14 +94,23 @@ pub fn write_paper_figures_with(
         source,
     })?;
     type FigureFn = fn(&Trace, &FigureOptions, &Path, &Path) -> Result<()>;
-    let figures: [FigureFn; 4] = [
-        altitude_figure,
-        control_figure,
-        weights_figure,
-        internal_figure,
+    let fig4 = if paper_diagnostics(trace) {
+        PAPER_FIGURES[2]
+    } else {
+        "fig4_diagnostics"
+    };
+    let mut figures: Vec<(&str, FigureFn)> = vec![
+        (PAPER_FIGURES[0], altitude_figure),
+        (PAPER_FIGURES[1], control_figure),
     ];
+    if !trace.diagnostic_names.is_empty() {
+        figures.push((fig4, weights_figure));
+    }
+    if trace.internal_dim() > 0 {
+        figures.push((PAPER_FIGURES[3], internal_figure));
+    }
     let mut written = Vec::with_capacity(8);
-    for (stem, figure) in PAPER_FIGURES.iter().zip(figures) {
+    for (stem, figure) in figures {
         let png = dir.join(format!("{stem}.png"));
         let svg = dir.join(format!("{stem}.svg"));
         figure(trace, opts, &png, &svg)?;
@@ -193,19 +228,26 @@ pub fn control_plot(trace: &Trace, opts: &FigureOptions) -> LinePlot {
 pub fn weights_plot(trace: &Trace, opts: &FigureOptions) -> LinePlot {
     let l = &opts.labels;
     let team = Team::of(trace, opts);
-    let mut theta = Panel::new(&l.time, &l.theta);
-    let mut phi = Panel::new(&l.time, &l.phi);
-    for &(k, i) in &team.drawn {
-        let a = &trace.agents[k];
-        theta.push(team.series(i, trace.t.clone(), a.theta_norm.clone(), opts));
-        phi.push(team.series(i, trace.t.clone(), a.phi_hat.clone(), opts));
-    }
-    let panels = if opts.show_phi {
-        vec![theta, phi]
-    } else {
-        vec![theta]
+    let paper = paper_diagnostics(trace);
+    let label = |d: usize| match (paper, d) {
+        (true, 0) => l.theta.clone(),
+        (true, _) => l.phi.clone(),
+        _ => trace.diagnostic_names[d].clone(),
     };
-    team.finish(&l.weights_title, panels, opts)
+    let panels = shown_diagnostics(trace, opts).into_iter().map(|d| {
+        let mut panel = Panel::new(&l.time, &label(d));
+        for &(k, i) in &team.drawn {
+            let y = trace.agents[k].diagnostics[d].clone();
+            panel.push(team.series(i, trace.t.clone(), y, opts));
+        }
+        panel
+    });
+    let title = if paper {
+        l.weights_title.as_str()
+    } else {
+        "Control-law diagnostics"
+    };
+    team.finish(title, panels.collect(), opts)
 }
 
 /// The [`LinePlot`] of [`internal_figure`].
@@ -214,7 +256,8 @@ pub fn internal_plot(trace: &Trace, opts: &FigureOptions) -> LinePlot {
     let team = Team::of(trace, opts);
     let mut panel = Panel::new(&l.time, &l.internal);
     for &(k, i) in &team.drawn {
-        panel.push(team.series(i, trace.t.clone(), trace.agents[k].eta.clone(), opts));
+        let eta = trace.agents[k].eta1().unwrap_or_default().to_vec();
+        panel.push(team.series(i, trace.t.clone(), eta, opts));
     }
     team.finish(&l.internal_title, vec![panel], opts)
 }
@@ -301,28 +344,26 @@ pub fn drawn_agents(n: usize, max: usize) -> Vec<usize> {
 enum Column {
     Y,
     U,
-    Theta,
-    Phi,
+    /// The law's diagnostic of this index.
+    Diag(usize),
     Eta,
 }
 
 impl Column {
-    fn name(self) -> &'static str {
+    fn name(self, trace: &Trace) -> String {
         match self {
-            Column::Y => "y",
-            Column::U => "u",
-            Column::Theta => "theta_norm",
-            Column::Phi => "phi_hat",
-            Column::Eta => "eta",
+            Column::Y => "y".into(),
+            Column::U => "u".into(),
+            Column::Diag(d) => trace.diagnostic_names[d].clone(),
+            Column::Eta => "eta".into(),
         }
     }
     fn of(self, a: &AgentSeries) -> &[f64] {
         match self {
             Column::Y => &a.y,
             Column::U => &a.u,
-            Column::Theta => &a.theta_norm,
-            Column::Phi => &a.phi_hat,
-            Column::Eta => &a.eta,
+            Column::Diag(d) => a.diagnostics.get(d).map_or(&[], Vec::as_slice),
+            Column::Eta => a.eta1().unwrap_or_default(),
         }
     }
 }
@@ -355,7 +396,7 @@ fn check_trace(trace: &Trace, png: &Path, columns: &[Column]) -> Result<()> {
                 let id = agent_id(trace, k);
                 return fail(format!(
                     "column {}_{id} has {len} samples but t has {n}",
-                    c.name()
+                    c.name(trace)
                 ));
             }
         }

@@ -31,38 +31,21 @@ pub struct Topology {
 }
 
 impl Topology {
-    /// Build from edges `(from, to, weight)` over nodes `0..=followers` (node 0 the leader).
-    /// Preconditions (the graph crate and the scenario validation check them): nodes in
-    /// range, no edge into 0, no self-loop, weights positive and finite, every follower has
-    /// at least one in-edge. Rows are normalised; edges are ordered by source.
-    pub fn from_edges(followers: usize, edges: &[(usize, usize, f64)]) -> Self {
-        let mut rows: Vec<Vec<(u32, f64)>> = vec![Vec::new(); followers];
-        for &(from, to, w) in edges {
-            rows[to - 1].push((from as u32, w));
-        }
-        let mut offsets = Vec::with_capacity(followers + 1);
-        let (mut sources, mut weights) = (
-            Vec::with_capacity(edges.len()),
-            Vec::with_capacity(edges.len()),
-        );
-        offsets.push(0);
-        for row in &mut rows {
-            row.sort_by_key(|&(j, _)| j);
-            let total: f64 = row.iter().map(|&(_, w)| w).sum();
-            for &(j, w) in row.iter() {
-                sources.push(j);
-                weights.push(w / total);
-            }
-            offsets.push(sources.len());
-        }
-        let delays = vec![0; sources.len()];
-        Self {
-            followers,
-            offsets,
-            sources,
-            weights,
-            delays,
-        }
+    /// Build from edges `(from, to, weight)` over nodes `0..=followers` (node 0 the leader),
+    /// through the graph crate's validation and row normalisation ([`Topology::from_graph`]).
+    /// Errors: no followers, nodes out of range, an edge into 0, a self-loop, a duplicate, a
+    /// weight that is not positive and finite. A follower without in-edges gets an empty row
+    /// (it hears no one; Theorem 1's hypothesis then fails, which the caller checks).
+    pub fn from_edges(
+        followers: usize,
+        edges: &[(usize, usize, f64)],
+    ) -> Result<Self, synctrack_graph::GraphError> {
+        let edges = edges
+            .iter()
+            .map(|&(from, to, weight)| synctrack_graph::Edge { from, to, weight });
+        Ok(Self::from_graph(&synctrack_graph::Graph::new(
+            followers, edges,
+        )?))
     }
 
     /// The row-normalised in-neighbour lists of a validated graph (its CSR, rows 1..=N).
@@ -90,8 +73,12 @@ impl Topology {
         self
     }
 
-    /// Set the delay of the link `from → to` (if present); returns whether it exists.
+    /// Set the delay of the link `from → to` (if present); returns whether it exists (false
+    /// for a `to` that is not a follower).
     pub fn set_link_delay(&mut self, from: usize, to: usize, d: u32) -> bool {
+        if to == 0 || to > self.followers {
+            return false;
+        }
         let range = self.offsets[to - 1]..self.offsets[to];
         for e in range {
             if self.sources[e] as usize == from {
@@ -320,7 +307,7 @@ mod tests {
             (5, 6),
             (1, 6),
         ];
-        Topology::from_edges(6, &e.map(|(a, b)| (a, b, 1.0)))
+        Topology::from_edges(6, &e.map(|(a, b)| (a, b, 1.0))).unwrap()
     }
 
     #[test]
@@ -349,9 +336,30 @@ mod tests {
 
     #[test]
     fn weights_divide_by_the_row_sum() {
-        let t = Topology::from_edges(2, &[(0, 1, 1.0), (0, 2, 1.0), (1, 2, 3.0)]);
+        let t = Topology::from_edges(2, &[(0, 1, 1.0), (0, 2, 1.0), (1, 2, 3.0)]).unwrap();
         let row: Vec<_> = t.in_links(1).collect();
         assert_eq!(row, vec![(0, 0.25, 0), (1, 0.75, 0)]);
+    }
+
+    #[test]
+    fn bad_edges_and_delays_on_missing_links_are_errors_not_panics() {
+        // Out of range, into the leader, self-loop, non-positive weight.
+        for edges in [
+            vec![(0, 3, 1.0)],
+            vec![(1, 0, 1.0)],
+            vec![(1, 1, 1.0)],
+            vec![(0, 1, 0.0)],
+        ] {
+            assert!(Topology::from_edges(2, &edges).is_err(), "{edges:?}");
+        }
+        // A follower without in-edges gets an empty row, not a division by zero.
+        let t = Topology::from_edges(2, &[(0, 1, 2.0)]).unwrap();
+        assert_eq!(t.in_links(1).count(), 0);
+        assert_eq!(t.in_links(0).collect::<Vec<_>>(), vec![(0, 1.0, 0)]);
+        let mut t = t;
+        assert!(!t.set_link_delay(0, 0, 3) && !t.set_link_delay(0, 9, 3));
+        assert!(!t.set_link_delay(1, 2, 3) && t.set_link_delay(0, 1, 3));
+        assert_eq!(t.max_delay(), 3);
     }
 
     #[test]

@@ -36,6 +36,27 @@ pub enum Integrator {
     },
 }
 
+impl Integrator {
+    /// Check the settings: RK4 substeps in 1..=100000, Dormand–Prince tolerances positive
+    /// and finite. The error names the setting.
+    pub fn check(&self) -> Result<(), String> {
+        match *self {
+            Integrator::Rk4 { substeps } if !(1..=100_000).contains(&substeps) => {
+                Err(format!("substeps must be in 1..=100000 (got {substeps})"))
+            }
+            Integrator::DormandPrince { rtol, atol } => {
+                for (name, v) in [("rtol", rtol), ("atol", atol)] {
+                    if !(v.is_finite() && v > 0.0) {
+                        return Err(format!("{name} must be positive and finite (got {v})"));
+                    }
+                }
+                Ok(())
+            }
+            Integrator::Rk4 { .. } => Ok(()),
+        }
+    }
+}
+
 impl Default for Integrator {
     fn default() -> Self {
         Integrator::Rk4 { substeps: 1 }

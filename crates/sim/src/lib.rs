@@ -2,7 +2,7 @@
 //!
 //! The multi-agent runner: a virtual leader, N followers (a plant and a control law each) on
 //! a communication graph, simulated sample by sample exactly as
-//! `shared/notes/paper-scenario.md` defines it, fast and deterministic.
+//! `docs/paper-scenario.md` defines it, fast and deterministic.
 //!
 //! ## Tour
 //! - [`runner`]: [`Runner`], generic over the plant ([`synctrack_plant::Plant`]), the law
@@ -22,11 +22,15 @@
 //! - [`observe`] and [`metrics`]: observers in the argmin style — the runner calls each
 //!   `dyn` [`observe::Observer`] once per sample; [`observe::TraceRecorder`] (decimated
 //!   [`Trace`]), [`metrics::MetricsAccumulator`] (summary statistics), [`observe::Progress`].
+//! - [`pipeline`]: the generic run: a validated [`pipeline::RunSetup`] (everything but the
+//!   team) and [`pipeline::run`], which gives any `Team<P: Plant, L: ControlLaw>` the trace,
+//!   metrics, summary, Theorem 1 report and divergence handling.
 //! - [`scenario`]: the scenario file ([`scenario::ScenarioSpec`], JSON Schema via schemars),
 //!   parsed with JSON paths in errors and validated into a [`scenario::Scenario`]
-//!   ("validate, then run"); [`scenario::Scenario::run`] wires the concrete X-Cell 50 and
-//!   [`synctrack_control::SyncLaw`].
-//! - [`output`]: `trace.csv` and `summary.json` exactly as `shared/notes/interfaces.md`.
+//!   ("validate, then run"). `plant.model` and `controller.law` are names in a
+//!   [`scenario::Registry`]: the built-in plants and laws, plus any a user crate registers.
+//! - [`trace`]: the recorded run and the `trace.csv` contract (columns, writer, reader).
+//! - [`output`]: `summary.json` exactly as `docs/interfaces.md` specifies.
 //!
 //! ```
 //! use synctrack_sim::scenario::Scenario;
@@ -47,13 +51,13 @@ pub mod metrics;
 pub mod noise;
 pub mod observe;
 pub mod output;
+pub mod pipeline;
 pub mod reference;
 pub mod runner;
 pub mod scenario;
 pub mod trace;
 
 pub use error::{Divergence, InvalidField, SimError};
-pub use runner::{
-    InputDisturbance, NoDisturbance, ReferenceSource, RunConfig, RunStats, Runner, Team,
-};
+pub use pipeline::{RunOutcome, RunSetup, run};
+pub use runner::{InputDisturbance, NoDisturbance, RunConfig, RunStats, Runner, Stopped, Team};
 pub use trace::{AgentSeries, Trace};

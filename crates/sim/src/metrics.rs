@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use crate::observe::{Observer, Sample};
+use crate::observe::{Decimation, Observer, Sample};
 
 /// Tracking error of one follower.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -45,16 +45,35 @@ pub struct ControlStats {
     pub last_saturated_t: Option<f64>,
 }
 
-/// Adaptation statistics (`summary.adaptation`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The law's diagnostics (`summary.adaptation`): for each name its largest value over all
+/// recorded samples and agents, serialised as `{"max_NAME": value, …}` in the law's order
+/// (the paper's law: `max_theta_norm`, `max_phi_hat`). Null when nothing was recorded.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct AdaptationStats {
-    /// max ‖θ̂_i‖.
-    pub max_theta_norm: f64,
-    /// max φ̂_i.
-    pub max_phi_hat: f64,
+    /// `(name, max)` per diagnostic.
+    pub maxima: Vec<(String, f64)>,
 }
 
-/// Internal-state range (`summary.internal`), first component of η.
+impl AdaptationStats {
+    /// The largest value of diagnostic `name`, if the law has it.
+    pub fn max(&self, name: &str) -> Option<f64> {
+        self.maxima.iter().find(|(n, _)| n == name).map(|&(_, v)| v)
+    }
+}
+
+impl Serialize for AdaptationStats {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = ser.serialize_map(Some(self.maxima.len()))?;
+        for (name, v) in &self.maxima {
+            map.serialize_entry(&format!("max_{name}"), v)?;
+        }
+        map.end()
+    }
+}
+
+/// Internal-state range (`summary.internal`), first component of η (null for a plant
+/// without internal state).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct InternalStats {
     /// Smallest η_i,1.
@@ -79,7 +98,7 @@ pub struct Metrics {
 /// Accumulates [`Metrics`] as an observer.
 #[derive(Debug, Clone)]
 pub struct MetricsAccumulator {
-    every: u64,
+    every: Decimation,
     after: f64,
     max_err: Vec<f64>,
     sum_sq: Vec<f64>,
@@ -90,17 +109,18 @@ pub struct MetricsAccumulator {
     sat_after: u64,
     last_sat: Option<f64>,
     max_u: f64,
-    max_theta: f64,
-    max_phi: f64,
+    diag_names: Vec<String>,
+    diag_max: Vec<f64>,
     eta_min: f64,
     eta_max: f64,
 }
 
 impl MetricsAccumulator {
-    /// Metrics over `followers` agents at every `every`-th sample; errors from `after` on.
-    pub fn new(followers: usize, every: u64, after: f64) -> Self {
+    /// Metrics over `followers` agents at every `every`-th sample; errors from `after` on;
+    /// maxima of the law's diagnostics `diagnostic_names`.
+    pub fn new(followers: usize, every: u64, after: f64, diagnostic_names: Vec<String>) -> Self {
         Self {
-            every: every.max(1),
+            every: Decimation::new(every),
             after,
             max_err: vec![0.0; followers],
             sum_sq: vec![0.0; followers],
@@ -111,8 +131,8 @@ impl MetricsAccumulator {
             sat_after: 0,
             last_sat: None,
             max_u: 0.0,
-            max_theta: 0.0,
-            max_phi: f64::NEG_INFINITY,
+            diag_max: vec![f64::NEG_INFINITY; diagnostic_names.len()],
+            diag_names: diagnostic_names,
             eta_min: f64::INFINITY,
             eta_max: f64::NEG_INFINITY,
         }
@@ -145,8 +165,12 @@ impl MetricsAccumulator {
                 last_saturated_t: self.last_sat,
             },
             adaptation: AdaptationStats {
-                max_theta_norm: self.max_theta,
-                max_phi_hat: self.max_phi,
+                maxima: self
+                    .diag_names
+                    .iter()
+                    .cloned()
+                    .zip(self.diag_max.iter().copied())
+                    .collect(),
             },
             internal: InternalStats {
                 min: self.eta_min,
@@ -174,7 +198,7 @@ fn rms(sum_sq: f64, count: u64) -> f64 {
 
 impl Observer for MetricsAccumulator {
     fn observe(&mut self, s: &Sample<'_>) {
-        if !s.k.is_multiple_of(self.every) {
+        if !self.every.keeps(s.k) {
             return;
         }
         let y_d = s.y_d();
@@ -187,10 +211,12 @@ impl Observer for MetricsAccumulator {
                 self.sum_sq[i] += e * e;
             }
             self.max_u = self.max_u.max(a.u.abs());
-            self.max_theta = self.max_theta.max(a.theta_norm);
-            self.max_phi = self.max_phi.max(a.phi_hat);
-            self.eta_min = self.eta_min.min(a.eta);
-            self.eta_max = self.eta_max.max(a.eta);
+            for (m, &v) in self.diag_max.iter_mut().zip(a.diagnostics) {
+                *m = m.max(v);
+            }
+            let eta = a.eta1();
+            self.eta_min = self.eta_min.min(eta);
+            self.eta_max = self.eta_max.max(eta);
             if a.saturated {
                 any_sat = true;
                 self.sat += 1;

@@ -9,21 +9,27 @@ use crate::trace::Trace;
 
 /// One follower's values at a sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AgentSample {
+pub struct AgentSample<'a> {
     /// Output y_i (the true plant output, not the noisy measurement).
     pub y: f64,
     /// Applied input u_i.
     pub u: f64,
     /// Filtered error s_i.
     pub s: f64,
-    /// ‖θ̂_i‖ before this sample's adaptation.
-    pub theta_norm: f64,
-    /// φ̂_i before this sample's adaptation.
-    pub phi_hat: f64,
-    /// First component of the internal state η_i.
-    pub eta: f64,
     /// Whether u_i hit the saturation.
     pub saturated: bool,
+    /// The internal state η_i (noise-free; empty for a plant without one).
+    pub eta: &'a [f64],
+    /// The law's diagnostics before this sample's adaptation, in the order of
+    /// [`Sample::diagnostic_names`] (for the paper's law ‖θ̂_i‖ and φ̂_i).
+    pub diagnostics: &'a [f64],
+}
+
+impl AgentSample<'_> {
+    /// The first component of η, NaN when the plant has none.
+    pub fn eta1(&self) -> f64 {
+        self.eta.first().copied().unwrap_or(f64::NAN)
+    }
 }
 
 /// Per-block output buffers (structure of arrays). `y` and `eta` are double-buffered by
@@ -33,47 +39,44 @@ pub(crate) struct BlockOutputs {
     pub start: usize,
     pub len: usize,
     pub eta_dim: usize,
+    pub diag_dim: usize,
     pub y: [Vec<f64>; 2],
     pub eta: [Vec<f64>; 2],
     pub u: Vec<f64>,
     pub s: Vec<f64>,
-    pub theta_norm: Vec<f64>,
-    pub phi_hat: Vec<f64>,
+    /// `len × diag_dim`, agent j at `diag[j·diag_dim..]`.
+    pub diag: Vec<f64>,
     pub saturated: Vec<bool>,
 }
 
 impl BlockOutputs {
-    pub fn new(start: usize, len: usize, eta_dim: usize) -> Self {
+    pub fn new(start: usize, len: usize, eta_dim: usize, diag_dim: usize) -> Self {
         let z = || vec![0.0; len];
         let ze = || vec![0.0; len * eta_dim];
         Self {
             start,
             len,
             eta_dim,
+            diag_dim,
             y: [z(), z()],
             eta: [ze(), ze()],
             u: z(),
             s: z(),
-            theta_norm: z(),
-            phi_hat: z(),
+            diag: vec![0.0; len * diag_dim],
             saturated: vec![false; len],
         }
     }
 
     #[inline]
-    fn sample(&self, parity: usize, j: usize) -> AgentSample {
+    fn sample(&self, parity: usize, j: usize) -> AgentSample<'_> {
+        let (ne, nd) = (self.eta_dim, self.diag_dim);
         AgentSample {
             y: self.y[parity][j],
             u: self.u[j],
             s: self.s[j],
-            theta_norm: self.theta_norm[j],
-            phi_hat: self.phi_hat[j],
-            eta: if self.eta_dim > 0 {
-                self.eta[parity][j * self.eta_dim]
-            } else {
-                f64::NAN
-            },
             saturated: self.saturated[j],
+            eta: &self.eta[parity][j * ne..(j + 1) * ne],
+            diagnostics: &self.diag[j * nd..(j + 1) * nd],
         }
     }
 }
@@ -89,6 +92,8 @@ pub struct Sample<'a> {
     pub leader: &'a [f64],
     /// Index of the active topology in the switching schedule.
     pub phase: usize,
+    /// Names of the law's diagnostics ([`AgentSample::diagnostics`]).
+    pub diagnostic_names: &'a [String],
     pub(crate) blocks: &'a [BlockOutputs],
     pub(crate) chunk: usize,
     pub(crate) followers: usize,
@@ -105,12 +110,12 @@ impl<'a> Sample<'a> {
     }
     /// Follower `i` (0-based).
     #[inline]
-    pub fn agent(&self, i: usize) -> AgentSample {
+    pub fn agent(&self, i: usize) -> AgentSample<'a> {
         let b = &self.blocks[i / self.chunk];
         b.sample((self.k % 2) as usize, i - b.start)
     }
     /// All followers in order 1..=N.
-    pub fn agents(&self) -> impl Iterator<Item = AgentSample> + 'a {
+    pub fn agents(&self) -> impl Iterator<Item = AgentSample<'a>> + 'a {
         let parity = (self.k % 2) as usize;
         self.blocks
             .iter()
@@ -141,20 +146,57 @@ pub trait Observer {
 /// Records every `every`-th sample (k = 0, every, 2·every, …) of the chosen followers.
 #[derive(Debug, Clone)]
 pub struct TraceRecorder {
-    every: u64,
+    every: Decimation,
     agents: Vec<usize>,
     trace: Trace,
 }
 
+/// "Every `every`-th sample, from k = 0": the one decimation rule of the trace and the
+/// metrics, so both see the same instants.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Decimation(u64);
+
+impl Decimation {
+    /// Every `every`-th sample; `every` = 0 is read as 1.
+    pub fn new(every: u64) -> Self {
+        Self(every.max(1))
+    }
+    /// The stride.
+    pub fn every(self) -> u64 {
+        self.0
+    }
+    /// Whether sample `k` is kept.
+    #[inline]
+    pub fn keeps(self, k: u64) -> bool {
+        k.is_multiple_of(self.0)
+    }
+}
+
 impl TraceRecorder {
-    /// Record followers `agents` (1-based ids, strictly increasing) every `every ≥ 1` samples.
-    pub fn new(every: u64, agents: Vec<usize>) -> Self {
-        let trace = Trace::with_agent_ids(agents.clone());
-        Self {
-            every,
+    /// Record followers `agents` (1-based ids) every `every` samples (0 is read as 1), with
+    /// `internal_dim` components of η and the law's `diagnostic_names`. Errors when an id is
+    /// 0 or above `followers`, or the ids are not strictly increasing.
+    pub fn new(
+        every: u64,
+        agents: Vec<usize>,
+        followers: usize,
+        internal_dim: usize,
+        diagnostic_names: Vec<String>,
+    ) -> Result<Self, String> {
+        if agents.is_empty()
+            || agents.iter().any(|&i| i == 0 || i > followers)
+            || agents.windows(2).any(|w| w[0] >= w[1])
+        {
+            return Err(format!(
+                "recorded followers must be strictly increasing ids in 1..={followers}, got {agents:?}"
+            ));
+        }
+        let trace = Trace::with_layout(agents.clone(), internal_dim, diagnostic_names);
+        Ok(Self {
+            every: Decimation::new(every),
             agents,
             trace,
-        }
+        })
     }
     /// Set the saturation limit carried by the trace (for plots).
     pub fn set_u_limit(&mut self, limit: Option<f64>) {
@@ -172,7 +214,7 @@ impl TraceRecorder {
 
 impl Observer for TraceRecorder {
     fn observe(&mut self, s: &Sample<'_>) {
-        if !s.k.is_multiple_of(self.every) {
+        if !self.every.keeps(s.k) {
             return;
         }
         self.trace.t.push(s.t);
@@ -182,9 +224,12 @@ impl Observer for TraceRecorder {
             series.y.push(a.y);
             series.u.push(a.u);
             series.s.push(a.s);
-            series.theta_norm.push(a.theta_norm);
-            series.phi_hat.push(a.phi_hat);
-            series.eta.push(a.eta);
+            for (col, &v) in series.diagnostics.iter_mut().zip(a.diagnostics) {
+                col.push(v);
+            }
+            for (col, &v) in series.eta.iter_mut().zip(a.eta) {
+                col.push(v);
+            }
         }
     }
 }

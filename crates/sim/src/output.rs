@@ -1,8 +1,5 @@
 //! What a run writes: `trace.csv` and `summary.json` (names fixed by
-//! `shared/notes/interfaces.md`).
-//!
-//! Numbers in the CSV are printed in the shortest form that reads back to the same `f64`
-//! (zmij), so equal runs give byte-identical files.
+//! `docs/interfaces.md`). The trace's columns, writer and reader live in [`crate::trace`].
 
 use std::io::{self, Write};
 
@@ -12,44 +9,9 @@ use crate::error::Divergence;
 use crate::metrics::{AdaptationStats, ControlStats, InternalStats, Metrics, Tracking};
 use crate::trace::Trace;
 
-/// Write `trace` as CSV: header `t,y_d,y_1,u_1,s_1,theta_norm_1,phi_hat_1,eta_1,…` (one group
-/// per recorded follower, by its id), then one row per recorded sample.
-pub fn write_trace_csv<W: Write>(trace: &Trace, mut w: W) -> io::Result<()> {
-    let mut line = String::with_capacity(64 + trace.agents.len() * 128);
-    line.push_str("t,y_d");
-    for id in &trace.agent_ids {
-        for name in ["y", "u", "s", "theta_norm", "phi_hat", "eta"] {
-            line.push(',');
-            line.push_str(name);
-            line.push('_');
-            line.push_str(&id.to_string());
-        }
-    }
-    line.push('\n');
-    w.write_all(line.as_bytes())?;
-    let mut buf = zmij::Buffer::new();
-    for k in 0..trace.len() {
-        line.clear();
-        line.push_str(buf.format(trace.t[k]));
-        line.push(',');
-        line.push_str(buf.format(trace.y_d[k]));
-        for a in &trace.agents {
-            for v in [
-                a.y[k],
-                a.u[k],
-                a.s[k],
-                a.theta_norm[k],
-                a.phi_hat[k],
-                a.eta[k],
-            ] {
-                line.push(',');
-                line.push_str(buf.format(v));
-            }
-        }
-        line.push('\n');
-        w.write_all(line.as_bytes())?;
-    }
-    w.flush()
+/// Write `trace` as CSV (the contract lives in [`crate::trace`]).
+pub fn write_trace_csv<W: Write>(trace: &Trace, w: W) -> io::Result<()> {
+    crate::trace::write_csv(trace, w)
 }
 
 /// `summary.performance`: the only fields that differ between equal runs.
@@ -80,6 +42,20 @@ pub struct TopologySummary {
     pub unreachable: Vec<usize>,
     /// Number of links.
     pub links: usize,
+}
+
+impl TopologySummary {
+    /// Theorem 1 at a glance for `graph`, active from sample time `from_t` as phase `phase`.
+    pub fn of(phase: usize, from_t: f64, graph: &synctrack_graph::Graph) -> Self {
+        let reach = graph.reachability();
+        Self {
+            phase,
+            from_t,
+            spanning_tree: reach.spanning_tree(),
+            unreachable: reach.unreachable().to_vec(),
+            links: graph.edges().len(),
+        }
+    }
 }
 
 /// How the run ended.
@@ -174,43 +150,5 @@ impl Summary {
         let mut s = serde_json::to_string_pretty(self)?;
         s.push('\n');
         Ok(s)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn csv_header_and_rows_follow_the_interface() {
-        let mut tr = Trace::with_agent_ids(vec![2, 7]);
-        tr.t = vec![0.0, 0.01];
-        tr.y_d = vec![5.5, 5.25];
-        for (i, a) in tr.agents.iter_mut().enumerate() {
-            let v = i as f64;
-            a.y = vec![v, v + 0.5];
-            a.u = vec![-1.0, 1e-7];
-            a.s = vec![0.0, 0.0];
-            a.theta_norm = vec![0.0, 2.0];
-            a.phi_hat = vec![0.0, 3.0];
-            a.eta = vec![95.3567, 95.0];
-        }
-        let mut out = Vec::new();
-        write_trace_csv(&tr, &mut out).unwrap();
-        let text = String::from_utf8(out).unwrap();
-        let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(
-            lines[0],
-            "t,y_d,y_2,u_2,s_2,theta_norm_2,phi_hat_2,eta_2,y_7,u_7,s_7,theta_norm_7,phi_hat_7,eta_7"
-        );
-        assert_eq!(lines.len(), 3);
-        // Every field reads back to the same number (shortest round-trip printing).
-        let row: Vec<f64> = lines[2].split(',').map(|f| f.parse().unwrap()).collect();
-        assert_eq!(
-            row,
-            vec![
-                0.01, 5.25, 0.5, 1e-7, 0.0, 2.0, 3.0, 95.0, 1.5, 1e-7, 0.0, 2.0, 3.0, 95.0
-            ]
-        );
     }
 }

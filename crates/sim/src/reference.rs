@@ -51,19 +51,35 @@ impl Rhs for ReferenceRhs<'_> {
 }
 
 /// The filter's input `h_ref(t) = offset + amplitude·sin(frequency·t + phase)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(deny_unknown_fields)]
 pub struct Sinusoid {
     /// Constant part.
     pub offset: f64,
-    /// Amplitude of the sine.
+    /// Amplitude of the sine (a negative amplitude flips the sine; default 0).
+    #[serde(default)]
     pub amplitude: f64,
-    /// Angular frequency (rad/s).
+    /// Angular frequency (rad/s, default 0).
+    #[serde(default)]
     pub frequency: f64,
-    /// Phase (rad).
+    /// Phase (rad, default 0).
+    #[serde(default)]
     pub phase: f64,
 }
 
 impl Sinusoid {
+    /// The constant `offset` (amplitude, frequency and phase 0).
+    pub fn constant(offset: f64) -> Self {
+        Self {
+            offset,
+            amplitude: 0.0,
+            frequency: 0.0,
+            phase: 0.0,
+        }
+    }
+
     /// Value at `t`.
     #[inline]
     pub fn at(&self, t: f64) -> f64 {
@@ -83,11 +99,36 @@ pub struct FilterReference {
 
 impl FilterReference {
     /// A filter from its denominator written highest power first, monic:
-    /// `[1, a_{ρ−1}, …, a_0]`. `denominator.len() ≥ 2`, leading entry 1 (checked by the
-    /// scenario validation; here it is a precondition).
-    pub fn new(denominator: &[f64], gain: f64, input: Sinusoid) -> Self {
+    /// `[1, a_{ρ−1}, …, a_0]`. Errors (the reason, for the caller to attach to its field):
+    /// fewer than two entries, a leading entry other than 1, a non-finite value, a
+    /// polynomial that is not Hurwitz (an unstable leader), a non-finite gain or input.
+    pub fn new(denominator: &[f64], gain: f64, input: Sinusoid) -> Result<Self, String> {
+        if denominator.len() < 2
+            || denominator[0] != 1.0
+            || denominator.iter().any(|v| !v.is_finite())
+        {
+            return Err("must be monic, finite, highest power first, of length ρ + 1 ≥ 2".into());
+        }
         let a: Vec<f64> = denominator[1..].iter().rev().copied().collect();
-        Self { a, gain, input }
+        if !synctrack_control::is_hurwitz(&a) {
+            return Err("is not Hurwitz: the leader's filter is unstable".into());
+        }
+        let Sinusoid {
+            offset,
+            amplitude,
+            frequency,
+            phase,
+        } = input;
+        if [gain, offset, amplitude, frequency, phase]
+            .iter()
+            .any(|v| !v.is_finite())
+        {
+            return Err(
+                "the gain and the input's offset, amplitude, frequency and phase must be finite"
+                    .into(),
+            );
+        }
+        Ok(Self { a, gain, input })
     }
 
     /// The driving input.
@@ -143,7 +184,7 @@ mod tests {
             frequency: 1.0,
             phase: 0.0,
         };
-        FilterReference::new(&PAPER_DEN, 150.056, input)
+        FilterReference::new(&PAPER_DEN, 150.056, input).unwrap()
     }
 
     fn simulate(f: &FilterReference, z: &mut [f64], t_end: f64, dt: f64) {
@@ -201,16 +242,7 @@ mod tests {
         assert!(b * c * d > d * d + b * b * e);
         // And the companion form implements exactly that polynomial: for z = e_m the highest
         // derivative is −a_m.
-        let f = FilterReference::new(
-            &PAPER_DEN,
-            0.0,
-            Sinusoid {
-                offset: 0.0,
-                amplitude: 0.0,
-                frequency: 0.0,
-                phase: 0.0,
-            },
-        );
+        let f = FilterReference::new(&PAPER_DEN, 0.0, Sinusoid::constant(0.0)).unwrap();
         for (m, expect) in [150.056, 154.35, 64.19, 12.6].into_iter().enumerate() {
             let mut z = [0.0; 4];
             z[m] = 1.0;
@@ -218,5 +250,20 @@ mod tests {
             f.output(0.0, &z, &mut row);
             assert_eq!(row[4], -expect);
         }
+    }
+
+    #[test]
+    fn bad_filters_are_errors_not_panics() {
+        let c = Sinusoid::constant(1.0);
+        for den in [&[][..], &[1.0][..], &[2.0, 1.0][..], &[1.0, f64::NAN][..]] {
+            let e = FilterReference::new(den, 1.0, c).unwrap_err();
+            assert!(e.contains("monic"), "{den:?}: {e}");
+        }
+        // s² − s + 1 has roots in the right half-plane.
+        let e = FilterReference::new(&[1.0, -1.0, 1.0], 1.0, c).unwrap_err();
+        assert!(e.contains("Hurwitz"), "{e}");
+        let e = FilterReference::new(&[1.0, 1.0], f64::INFINITY, c).unwrap_err();
+        assert!(e.contains("finite"), "{e}");
+        assert!(FilterReference::new(&[1.0, 1.0], 1.0, c).is_ok());
     }
 }

@@ -20,7 +20,7 @@
 //! the last sample computes and records `u` but does not integrate.
 
 use rayon::prelude::*;
-use synctrack_control::{ControlLaw, Observation};
+use synctrack_control::{ControlLaw, Observation, ReferenceMode};
 use synctrack_plant::Plant;
 
 use crate::comm::{CommModel, RingView, gather};
@@ -47,16 +47,6 @@ impl InputDisturbance for NoDisturbance {
     }
 }
 
-/// What a follower uses as its reference `(y_r, …, y_r^(ρ))`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ReferenceSource {
-    /// The weighted average of its neighbours' broadcasts (the paper's law).
-    #[default]
-    Neighbours,
-    /// The leader's own broadcast (the full-information baseline).
-    Leader,
-}
-
 /// Validated run settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunConfig {
@@ -66,8 +56,6 @@ pub struct RunConfig {
     pub last_sample: u64,
     /// Integration over one period.
     pub integrator: Integrator,
-    /// Neighbour averages or the leader itself.
-    pub reference_source: ReferenceSource,
     /// Seeded measurement noise on `x_i`, if any.
     pub noise: Option<MeasurementNoise>,
     /// Agents per parallel block.
@@ -77,14 +65,14 @@ pub struct RunConfig {
 }
 
 impl RunConfig {
-    /// Paper-like defaults: RK4 with one substep, neighbour averages, no noise, blocks of 256
-    /// agents, parallel from 1024 followers.
+    /// Paper-like defaults: RK4 with one substep, no noise, blocks of 256 agents, parallel
+    /// from 1024 followers. (Which reference the followers get is the laws' choice,
+    /// [`ControlLaw::reference_mode`].)
     pub fn new(sample_period: f64, last_sample: u64) -> Self {
         Self {
             sample_period,
             last_sample,
             integrator: Integrator::default(),
-            reference_source: ReferenceSource::Neighbours,
             noise: None,
             chunk_size: 256,
             parallel_min_agents: 1024,
@@ -147,6 +135,29 @@ struct Dims {
     rho: usize,
     ne: usize,
     rl: usize,
+    /// Number of the law's diagnostics.
+    nd: usize,
+}
+
+/// A run that stopped early: the counts so far and why. The observers keep what they saw.
+#[derive(Debug)]
+pub struct Stopped {
+    /// Counts up to the stop.
+    pub stats: RunStats,
+    /// Why (divergence, integrator failure).
+    pub error: SimError,
+}
+
+impl std::fmt::Display for Stopped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.error.fmt(f)
+    }
+}
+
+impl std::error::Error for Stopped {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.error)
+    }
 }
 
 /// The multi-agent runner, generic over the plant, the law and the disturbance (the hot
@@ -165,11 +176,16 @@ pub struct Runner<P, L, D = NoDisturbance> {
     ring: Vec<f64>,
     depth: usize,
     dims: Dims,
+    source: ReferenceMode,
+    diagnostic_names: Vec<String>,
     stats: RunStats,
 }
 
 impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
-    /// Assemble a run; checks that the dimensions agree.
+    /// Assemble a run. Checks that plants, laws, initial states, graph, reference and noise
+    /// agree in size, that every law is built for the plants' relative degree and (if it says)
+    /// internal dimension, and that all laws ask for the same reference
+    /// ([`ControlLaw::reference_mode`]) and publish the same diagnostics.
     pub fn new(
         team: Team<P, L>,
         reference: Box<dyn Reference>,
@@ -218,7 +234,17 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
                     team.laws[i].relative_degree()
                 ));
             }
+            if let Some(d) = team.laws[i].internal_dim()
+                && d != ne
+            {
+                return bad(format!(
+                    "law {} expects an internal state of dimension {d}, the plant has {ne}",
+                    i + 1
+                ));
+            }
         }
+        let (source, diagnostic_names) = law_contract(&team.laws)?;
+        let nd = diagnostic_names.len();
         if reference.order() != rho || reference.state_dim() != reference_state.len() {
             return bad("reference order or state length does not match".into());
         }
@@ -263,7 +289,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
                 yr: vec![0.0; rl],
                 failure: None,
             });
-            outs.push(BlockOutputs::new(start, len, ne));
+            outs.push(BlockOutputs::new(start, len, ne, nd));
         }
         let depth = comm.max_delay() as usize + 2;
         let ring = vec![0.0; depth * (followers + 1) * rl];
@@ -287,7 +313,10 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
                 rho,
                 ne,
                 rl,
+                nd,
             },
+            source,
+            diagnostic_names,
             stats: RunStats {
                 control_steps: 0,
                 agent_steps: 0,
@@ -306,9 +335,14 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
         &self.cfg
     }
 
-    /// Counts so far (after [`Runner::run`] returns, also when it returned an error).
-    pub fn stats(&self) -> RunStats {
-        self.stats
+    /// Which reference the followers get (the laws' [`ControlLaw::reference_mode`]).
+    pub fn reference_mode(&self) -> ReferenceMode {
+        self.source
+    }
+
+    /// Names of the laws' diagnostics, as observers see them.
+    pub fn diagnostic_names(&self) -> &[String] {
+        &self.diagnostic_names
     }
 
     fn slot_len(&self) -> usize {
@@ -355,10 +389,21 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
         None
     }
 
-    /// Run to the horizon, calling every observer once per sample. On divergence the error
-    /// names the time and agent; the observers keep what they saw up to the last good sample.
-    /// A runner runs once: its state is consumed by the run.
-    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<RunStats, SimError> {
+    /// Run to the horizon, calling every observer once per sample, and return the counts.
+    /// On divergence the error names the time and agent, with the counts so far; the
+    /// observers keep what they saw up to the last good sample. A runner runs once: `run`
+    /// consumes it.
+    pub fn run(mut self, observers: &mut [&mut dyn Observer]) -> Result<RunStats, Stopped> {
+        match self.run_loop(observers) {
+            Ok(()) => Ok(self.stats),
+            Err(error) => Err(Stopped {
+                stats: self.stats,
+                error,
+            }),
+        }
+    }
+
+    fn run_loop(&mut self, observers: &mut [&mut dyn Observer]) -> Result<(), SimError> {
         let dt = self.cfg.sample_period;
         if let Some(d) = self.measure_initial() {
             return Err(SimError::Diverged(d));
@@ -383,6 +428,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
                 t,
                 leader: &leader,
                 phase,
+                diagnostic_names: &self.diagnostic_names,
                 blocks: &self.outs,
                 chunk: self.chunk,
                 followers: self.dims.followers,
@@ -414,7 +460,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
                 })?;
             self.write_leader(k + 1);
         }
-        Ok(self.stats)
+        Ok(())
     }
 
     fn pass(&mut self, k: u64, t: f64, phase: usize, last: bool) {
@@ -432,6 +478,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
         };
         let ctx = Ctx {
             plants: &self.plants,
+            source: self.source,
             comm: &self.comm,
             dist: &self.dist,
             cfg: &self.cfg,
@@ -466,6 +513,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
 
 struct Ctx<'a, P, D> {
     plants: &'a [P],
+    source: ReferenceMode,
     comm: &'a CommModel,
     dist: &'a D,
     cfg: &'a RunConfig,
@@ -511,7 +559,9 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
     o: &mut BlockOutputs,
     wrows: &mut [f64],
 ) {
-    let Dims { n, rho, ne, rl, .. } = *ctx.dims;
+    let Dims {
+        n, rho, ne, rl, nd, ..
+    } = *ctx.dims;
     let parity = (ctx.k % 2) as usize;
     let [y0, y1] = &mut o.y;
     let (_, y_next) = if parity == 0 { (&*y0, y1) } else { (&*y1, y0) };
@@ -521,8 +571,8 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
     let base = topo.offsets()[b.start];
     for j in 0..b.len {
         let gi = b.start + j;
-        match ctx.cfg.reference_source {
-            ReferenceSource::Neighbours => {
+        match ctx.source {
+            ReferenceMode::Neighbours => {
                 let lo = (topo.offsets()[gi] - base) * rl;
                 let hi = (topo.offsets()[gi + 1] - base) * rl;
                 gather(
@@ -535,7 +585,7 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
                     &mut b.yr,
                 );
             }
-            ReferenceSource::Leader => b.yr.copy_from_slice(ctx.view.row(ctx.k, 0)),
+            ReferenceMode::Leader => b.yr.copy_from_slice(ctx.view.row(ctx.k, 0)),
         }
         let row = ctx.view.row(ctx.k, gi + 1);
         let obs = Observation {
@@ -547,9 +597,8 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
         let out = b.laws[j].control(&obs);
         o.u[j] = out.u;
         o.s[j] = out.s;
-        o.theta_norm[j] = out.theta_norm;
-        o.phi_hat[j] = out.phi_hat;
         o.saturated[j] = out.saturated;
+        b.laws[j].diagnostics(&mut o.diag[j * nd..(j + 1) * nd]);
         if ctx.last {
             continue;
         }
@@ -588,4 +637,27 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
             b.failure = Some((gi, reason));
         }
     }
+}
+
+/// The reference every law asks for and the diagnostics they publish; an error when two laws
+/// of the team disagree on either.
+fn law_contract<L: ControlLaw>(laws: &[L]) -> Result<(ReferenceMode, Vec<String>), SimError> {
+    let first = &laws[0];
+    let (mode, names) = (first.reference_mode(), first.diagnostic_names());
+    for (i, l) in laws.iter().enumerate().skip(1) {
+        if l.reference_mode() != mode {
+            return Err(SimError::Setup(format!(
+                "law {} asks for the {:?} reference, law 1 for {mode:?}: a team needs one",
+                i + 1,
+                l.reference_mode()
+            )));
+        }
+        if l.diagnostic_names() != names {
+            return Err(SimError::Setup(format!(
+                "law {} publishes other diagnostics than law 1",
+                i + 1
+            )));
+        }
+    }
+    Ok((mode, names))
 }

@@ -26,7 +26,7 @@ fn a_link_delay_of_d_samples_shifts_the_received_signal_by_d() {
     for d in [1u32, 3, 7] {
         let logs = [new_log(), new_log()];
         let team = double_integrator_team(2, Some(&logs));
-        let mut topo = chain_graph(2);
+        let mut topo = chain_topology(2);
         assert!(topo.set_link_delay(1, 2, d));
         run_recorded(team, CommModel::ideal(topo), RunConfig::new(0.05, 40))
             .1
@@ -47,7 +47,7 @@ fn a_link_delay_of_d_samples_shifts_the_received_signal_by_d() {
 fn lost_packets_hold_the_last_received_value() {
     let logs = [new_log(), new_log()];
     let team = double_integrator_team(2, Some(&logs));
-    let comm = CommModel::ideal(chain_graph(2)).with_loss(PacketLoss {
+    let comm = CommModel::ideal(chain_topology(2)).with_loss(PacketLoss {
         probability: 0.5,
         seed: 9,
     });
@@ -79,7 +79,7 @@ fn lost_packets_hold_the_last_received_value() {
 #[test]
 fn zero_loss_probability_equals_no_loss_bit_for_bit() {
     let run = |loss: Option<PacketLoss>| {
-        let mut comm = CommModel::ideal(random_graph(40, 3));
+        let mut comm = CommModel::ideal(random_topology(40, 3));
         if let Some(l) = loss {
             comm = comm.with_loss(l);
         }
@@ -111,11 +111,11 @@ fn switching_changes_the_neighbours_at_the_scheduled_sample() {
     // Phase 0: 0 → 1, 1 → 2. Phase 1 (from sample 10): 0 → 1, 0 → 2.
     let logs = [new_log(), new_log()];
     let team = double_integrator_team(2, Some(&logs));
-    let second = synctrack_sim::comm::Topology::from_edges(2, &[(0, 1, 1.0), (0, 2, 1.0)]);
+    let second = synctrack_sim::comm::Topology::from_edges(2, &[(0, 1, 1.0), (0, 2, 1.0)]).unwrap();
     let phases = vec![
         Phase {
             start: 0,
-            topology: chain_graph(2),
+            topology: chain_topology(2),
         },
         Phase {
             start: 10,

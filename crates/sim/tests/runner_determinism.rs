@@ -16,7 +16,7 @@ fn run_with_threads(threads: usize, chunk: usize) -> Vec<u64> {
         .unwrap();
     pool.install(|| {
         let n = 1500;
-        let mut topo = random_graph(n, 17);
+        let mut topo = random_topology(n, 17);
         topo.set_link_delay(0, 1, 2);
         let comm = CommModel::ideal(topo).with_loss(PacketLoss {
             probability: 0.2,

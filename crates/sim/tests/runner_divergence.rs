@@ -10,18 +10,12 @@ use synctrack_sim::{NoDisturbance, RunConfig, Runner, SimError, Team};
 
 /// Three double integrators from rest with constant inputs 0.5, 1, −0.2 (gains 0, so
 /// u = bias + y_r''; the reference has y_r'' = 0 for the parabola with c = 0).
-fn team() -> Team<Chain, LinearLaw> {
+fn team() -> Team<ChainOfIntegrators, LinearLaw> {
     let laws = [0.5, 1.0, -0.2]
         .map(|b| LinearLaw::new(vec![0.0, 0.0], b))
         .into();
     Team {
-        plants: vec![
-            Chain {
-                order: 2,
-                y_max: 2.1
-            };
-            3
-        ],
+        plants: vec![chain_plant(2, 2.1); 3],
         laws,
         initial_states: vec![vec![0.0, 0.0]; 3],
     }
@@ -33,10 +27,11 @@ fn leaving_the_envelope_names_the_first_time_and_agent_and_keeps_the_rows() {
     // Bound |y| ≤ 2.1: follower 2 (b = 1) crosses first, between t = 2.0 (y = 2.0) and
     // t = 2.1 (y = 2.205); follower 1 only at t ≈ 2.9.
     let topo =
-        synctrack_sim::comm::Topology::from_edges(3, &[(0, 1, 1.0), (0, 2, 1.0), (0, 3, 1.0)]);
+        synctrack_sim::comm::Topology::from_edges(3, &[(0, 1, 1.0), (0, 2, 1.0), (0, 3, 1.0)])
+            .unwrap();
     let cfg = RunConfig::new(0.1, 100);
-    let mut rec = TraceRecorder::new(1, vec![1, 2, 3]);
-    let mut runner = Runner::new(
+    let mut rec = TraceRecorder::new(1, vec![1, 2, 3], 3, 0, vec![]).unwrap();
+    let runner = Runner::new(
         team(),
         Box::new(Parabola(0.0, 0.0, 0.0)),
         vec![],
@@ -45,7 +40,13 @@ fn leaving_the_envelope_names_the_first_time_and_agent_and_keeps_the_rows() {
         cfg,
     )
     .unwrap();
-    let err = runner.run(&mut [&mut rec]).unwrap_err();
+    let stopped = runner.run(&mut [&mut rec]).unwrap_err();
+    assert_eq!(
+        stopped.stats.agent_steps,
+        21 * 3,
+        "the counts stop with the run"
+    );
+    let err = stopped.error;
     let SimError::Diverged(d) = err else {
         panic!("{err}")
     };
@@ -65,8 +66,9 @@ fn a_non_finite_state_is_divergence_even_without_bounds() {
     let mut t = team();
     t.laws[2].bias = f64::NAN;
     let topo =
-        synctrack_sim::comm::Topology::from_edges(3, &[(0, 1, 1.0), (0, 2, 1.0), (0, 3, 1.0)]);
-    let mut runner = Runner::new(
+        synctrack_sim::comm::Topology::from_edges(3, &[(0, 1, 1.0), (0, 2, 1.0), (0, 3, 1.0)])
+            .unwrap();
+    let runner = Runner::new(
         t,
         Box::new(Parabola(0.0, 0.0, 0.0)),
         vec![],
@@ -75,7 +77,7 @@ fn a_non_finite_state_is_divergence_even_without_bounds() {
         RunConfig::new(0.1, 10),
     )
     .unwrap();
-    let SimError::Diverged(d) = runner.run(&mut []).unwrap_err() else {
+    let SimError::Diverged(d) = runner.run(&mut []).unwrap_err().error else {
         panic!()
     };
     assert_eq!((d.k, d.agent), (1, 3));
@@ -87,8 +89,9 @@ fn an_initial_state_outside_the_envelope_fails_at_time_zero() {
     t.initial_states[0] = vec![5.0, 0.0];
     let cfg = RunConfig::new(0.1, 10);
     let topo =
-        synctrack_sim::comm::Topology::from_edges(3, &[(0, 1, 1.0), (0, 2, 1.0), (0, 3, 1.0)]);
-    let mut runner = Runner::new(
+        synctrack_sim::comm::Topology::from_edges(3, &[(0, 1, 1.0), (0, 2, 1.0), (0, 3, 1.0)])
+            .unwrap();
+    let runner = Runner::new(
         t,
         Box::new(Parabola(0.0, 0.0, 0.0)),
         vec![],
@@ -97,7 +100,7 @@ fn an_initial_state_outside_the_envelope_fails_at_time_zero() {
         cfg,
     )
     .unwrap();
-    let SimError::Diverged(d) = runner.run(&mut []).unwrap_err() else {
+    let SimError::Diverged(d) = runner.run(&mut []).unwrap_err().error else {
         panic!()
     };
     assert_eq!((d.t, d.agent), (0.0, 1));

@@ -18,7 +18,7 @@ fn first_samples_match_the_hand_computation() {
     let team = double_integrator_team(2, Some(&logs));
     let (trace, res) = run_recorded(
         team,
-        CommModel::ideal(chain_graph(2)),
+        CommModel::ideal(chain_topology(2)),
         RunConfig::new(0.1, 3),
     );
     res.unwrap();
@@ -51,8 +51,9 @@ fn first_samples_match_the_hand_computation() {
     );
     assert!(close(l1[1].u, 3.88));
     // The trace records u after it is computed and before adaptation: the fixture reports
-    // the number of adapt calls so far as theta_norm, which is k at sample k.
-    assert_eq!(trace.agents[1].theta_norm, vec![0.0, 1.0, 2.0, 3.0]);
+    // the number of adapt calls so far as its diagnostic `adapted`, which is k at sample k.
+    assert_eq!(trace.diagnostic_names, ["adapted"]);
+    assert_eq!(trace.agents[1].diagnostics[0], vec![0.0, 1.0, 2.0, 3.0]);
     assert!(close(trace.agents[1].u[1], 8.708));
     assert!(close(trace.y_d[1], 1.051) && close(trace.agents[0].y[1], 0.031));
 }
@@ -62,7 +63,7 @@ fn sample_times_are_k_times_t_not_accumulated() {
     let team = double_integrator_team(1, None);
     let (trace, res) = run_recorded(
         team,
-        CommModel::ideal(chain_graph(1)),
+        CommModel::ideal(chain_topology(1)),
         RunConfig::new(0.1, 1000),
     );
     assert_eq!(res.unwrap().t_final, 1000.0 * 0.1);
@@ -77,15 +78,52 @@ fn sample_times_are_k_times_t_not_accumulated() {
 }
 
 #[test]
-fn the_full_information_source_gives_every_follower_the_leader() {
+fn a_law_that_asks_for_the_leader_gets_the_leader() {
     let logs = [new_log(), new_log()];
-    let team = double_integrator_team(2, Some(&logs));
-    let mut cfg = RunConfig::new(0.1, 2);
-    cfg.reference_source = synctrack_sim::ReferenceSource::Leader;
-    run_recorded(team, CommModel::ideal(chain_graph(2)), cfg)
+    let mut team = double_integrator_team(2, Some(&logs));
+    team.laws = team
+        .laws
+        .into_iter()
+        .map(|l| l.with_mode(ReferenceMode::Leader))
+        .collect();
+    let cfg = RunConfig::new(0.1, 2);
+    run_recorded(team, CommModel::ideal(chain_topology(2)), cfg)
         .1
         .unwrap();
     let l2 = logs[1].lock().unwrap();
     assert_eq!(l2[0].reference, vec![1.0, 0.5, 0.2]);
     assert!(close(l2[1].reference[0], 1.051));
+}
+
+fn setup_error(team: Team<ChainOfIntegrators, LinearLaw>) -> String {
+    let err = Runner::new(
+        team,
+        Box::new(Parabola(0.0, 0.0, 0.0)),
+        vec![],
+        CommModel::ideal(chain_topology(2)),
+        NoDisturbance,
+        RunConfig::new(0.1, 2),
+    )
+    .err()
+    .expect("the runner must refuse this team");
+    err.to_string()
+}
+
+#[test]
+fn laws_that_disagree_on_their_reference_are_refused() {
+    let mut team = double_integrator_team(2, None);
+    team.laws[1] = team.laws[1].clone().with_mode(ReferenceMode::Leader);
+    let msg = setup_error(team);
+    assert!(msg.contains("law 2") && msg.contains("Leader"), "{msg}");
+}
+
+#[test]
+fn a_law_that_checks_another_internal_dimension_is_refused() {
+    let mut team = double_integrator_team(2, None);
+    team.laws[0].internal_dim = Some(1);
+    let msg = setup_error(team);
+    assert!(
+        msg.contains("law 1") && msg.contains("dimension 1"),
+        "{msg}"
+    );
 }

@@ -61,7 +61,7 @@ pub struct XCell50Params {
     /// Collective pitch (rad) at which the throttle term `a_th` is derived, together with
     /// `rotor_speed_target`: `a_th` makes z3' = 0 at that (z3, z4). `null` (the default) uses
     /// the solved hover pitch, so the trim sits exactly at the target rotor speed.
-    /// `shared/notes/model.md` defines the paper's `a_th` at z4 = 0.22 rad
+    /// `docs/model.md` defines the paper's `a_th` at z4 = 0.22 rad
     /// (a_th = 111.68596…), which `scenarios/paper.json` sets; the trim is then the exact
     /// equilibrium next to the target (z3 = 95.3567 + O(1e-4)).
     pub throttle_pitch: Option<f64>,

@@ -7,6 +7,8 @@
 //! assert!(err.to_string().contains("sampel_period"));
 //! ```
 
+mod builtin;
+mod registry;
 mod run;
 pub mod spec;
 mod validate;
@@ -14,66 +16,36 @@ mod validate;
 use std::path::Path;
 use std::sync::Arc;
 
-use synctrack_control::ValidSyncLawParams;
 use synctrack_graph::Graph;
-use synctrack_nn::RbfNetwork;
-use synctrack_plant::{Disturbance, XCell50};
 
-pub use run::RunOutcome;
+pub use registry::{LawContext, LawPrototype, LawTeam, PlantContext, PlantTeam, Registry};
 pub use spec::ScenarioSpec;
 
-use crate::comm::CommModel;
 use crate::error::{InvalidField, SimError};
-use crate::integrate::Integrator;
-use crate::noise::MeasurementNoise;
-use crate::output::TopologySummary;
-use crate::reference::FilterReference;
+pub use crate::pipeline::{RunOutcome, RunSetup, SATURATION_WARNING};
 
-/// A validated scenario: everything the runner needs, already checked.
-#[derive(Debug, Clone)]
+/// A validated scenario: the run setup, the team's plants and the law, all checked. Fields
+/// are private, so a scenario that passed validation stays valid.
+#[derive(Clone)]
 pub struct Scenario {
-    /// The file as parsed (kept for provenance and for sweeps).
-    pub spec: ScenarioSpec,
-    /// Where it came from (file name or `<string>`).
-    pub origin: String,
-    /// Number of followers N.
-    pub followers: usize,
-    /// Sample period T (s).
-    pub sample_period: f64,
-    /// Index of the last sample, `K = horizon / T`.
-    pub last_sample: u64,
-    /// The graph active from t = 0.
-    pub graph: Graph,
-    /// The communication model (topologies with delays, loss).
-    pub comm: CommModel,
-    /// One plant per follower (perturbed when the scenario has uncertainty).
-    pub plants: Vec<XCell50>,
-    /// Initial physical states.
-    pub initial_states: Vec<Vec<f64>>,
-    /// Per-follower input disturbance; `None` when it is zero for everyone.
-    pub disturbances: Option<Vec<Disturbance>>,
-    /// The leader's filter and its initial state.
-    pub reference: FilterReference,
-    /// `x_d(0)`.
-    pub reference_state: Vec<f64>,
-    /// The law's parameters.
-    pub law: ValidSyncLawParams,
-    /// The shared RBF network.
-    pub nn: Arc<RbfNetwork>,
-    /// Measurement noise, if any.
-    pub noise: Option<MeasurementNoise>,
-    /// Integration method.
-    pub integrator: Integrator,
-    /// Record every this many samples.
-    pub record_every: u64,
-    /// Recorded followers (1-based).
-    pub record_agents: Vec<usize>,
-    /// Errors count from this time on.
-    pub metrics_after: f64,
-    /// Theorem 1 per topology.
-    pub topology: Vec<TopologySummary>,
-    /// Warnings raised by validation.
-    pub warnings: Vec<String>,
+    spec: ScenarioSpec,
+    origin: String,
+    graph: Graph,
+    setup: RunSetup,
+    plants: Arc<dyn PlantTeam>,
+    law: Arc<dyn LawPrototype>,
+    initial_states: Vec<Vec<f64>>,
+}
+
+impl std::fmt::Debug for Scenario {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Scenario")
+            .field("origin", &self.origin)
+            .field("plant", &self.spec.plant.model)
+            .field("law", &self.spec.controller.law)
+            .field("setup", &self.setup)
+            .finish_non_exhaustive()
+    }
 }
 
 fn scenario_error(origin: &str, field: InvalidField) -> SimError {
@@ -106,9 +78,34 @@ pub fn parse_value(value: serde_json::Value, origin: &str) -> Result<ScenarioSpe
 }
 
 impl Scenario {
-    /// Read, parse and validate a scenario file. Errors name the file, the JSON path and the
-    /// reason.
+    pub(crate) fn assemble(
+        spec: ScenarioSpec,
+        origin: &str,
+        graph: Graph,
+        setup: RunSetup,
+        plants: Arc<dyn PlantTeam>,
+        law: Arc<dyn LawPrototype>,
+        initial_states: Vec<Vec<f64>>,
+    ) -> Self {
+        Self {
+            spec,
+            origin: origin.to_owned(),
+            graph,
+            setup,
+            plants,
+            law,
+            initial_states,
+        }
+    }
+
+    /// Read, parse and validate a scenario file with the built-in plants and laws. Errors
+    /// name the file, the JSON path and the reason.
     pub fn load(path: &Path) -> Result<Self, SimError> {
+        Self::load_with(path, &Registry::builtin())
+    }
+
+    /// [`Scenario::load`] with the plants and laws of `registry`.
+    pub fn load_with(path: &Path, registry: &Registry) -> Result<Self, SimError> {
         let origin = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| {
             scenario_error(
@@ -116,32 +113,96 @@ impl Scenario {
                 InvalidField::new(".", format!("cannot read the file: {e}")),
             )
         })?;
-        Self::from_str(&text, &origin)
+        Self::from_str_with(&text, &origin, registry)
     }
 
     /// Parse and validate JSON text.
     #[allow(clippy::should_implement_trait)]
     pub fn from_str(text: &str, origin: &str) -> Result<Self, SimError> {
-        Self::from_spec(parse_str(text, origin)?, origin)
+        Self::from_str_with(text, origin, &Registry::builtin())
+    }
+
+    /// [`Scenario::from_str`] with the plants and laws of `registry`.
+    pub fn from_str_with(text: &str, origin: &str, registry: &Registry) -> Result<Self, SimError> {
+        Self::from_spec_with(parse_str(text, origin)?, origin, registry)
     }
 
     /// Parse and validate a JSON value.
     pub fn from_value(value: serde_json::Value, origin: &str) -> Result<Self, SimError> {
-        Self::from_spec(parse_value(value, origin)?, origin)
+        Self::from_value_with(value, origin, &Registry::builtin())
+    }
+
+    /// [`Scenario::from_value`] with the plants and laws of `registry`.
+    pub fn from_value_with(
+        value: serde_json::Value,
+        origin: &str,
+        registry: &Registry,
+    ) -> Result<Self, SimError> {
+        Self::from_spec_with(parse_value(value, origin)?, origin, registry)
     }
 
     /// Validate a parsed scenario.
     pub fn from_spec(spec: ScenarioSpec, origin: &str) -> Result<Self, SimError> {
-        validate::validate(spec, origin).map_err(|f| scenario_error(origin, f))
+        Self::from_spec_with(spec, origin, &Registry::builtin())
     }
 
+    /// [`Scenario::from_spec`] with the plants and laws of `registry`.
+    pub fn from_spec_with(
+        spec: ScenarioSpec,
+        origin: &str,
+        registry: &Registry,
+    ) -> Result<Self, SimError> {
+        validate::validate(spec, origin, registry).map_err(|f| scenario_error(origin, f))
+    }
+
+    /// The file as parsed (kept for provenance and for sweeps).
+    pub fn spec(&self) -> &ScenarioSpec {
+        &self.spec
+    }
+    /// Where it came from (file name or `<string>`).
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+    /// The run setup: time grid, communication, reference, record, metrics.
+    pub fn setup(&self) -> &RunSetup {
+        &self.setup
+    }
+    /// The graph active from t = 0.
+    pub fn graph(&self) -> &Graph {
+        &self.graph
+    }
+    /// The followers' plants.
+    pub fn plants(&self) -> &dyn PlantTeam {
+        self.plants.as_ref()
+    }
+    /// The law every follower runs (a fresh copy per run).
+    pub fn law(&self) -> &dyn LawPrototype {
+        self.law.as_ref()
+    }
+    /// Initial physical states.
+    pub fn initial_states(&self) -> &[Vec<f64>] {
+        &self.initial_states
+    }
+    /// Number of followers N.
+    pub fn followers(&self) -> usize {
+        self.setup.followers()
+    }
+    /// Sample period T (s).
+    pub fn sample_period(&self) -> f64 {
+        self.setup.sample_period()
+    }
     /// Simulated horizon (s).
     pub fn horizon(&self) -> f64 {
-        self.last_sample as f64 * self.sample_period
+        self.setup.horizon()
+    }
+    /// Warnings raised by validation.
+    pub fn warnings(&self) -> &[String] {
+        self.setup.warnings()
     }
 
-    /// The scenario's JSON Schema (what `synctrack schema` prints).
+    /// The scenario's JSON Schema with the built-in plants and laws (what `synctrack
+    /// schema` prints); [`Registry::json_schema`] for another registry.
     pub fn json_schema() -> serde_json::Value {
-        serde_json::to_value(schemars::schema_for!(ScenarioSpec)).unwrap_or(serde_json::Value::Null)
+        Registry::builtin().json_schema()
     }
 }

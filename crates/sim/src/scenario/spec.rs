@@ -6,10 +6,11 @@
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
-use synctrack_control::Discretisation;
+use serde_json::{Map, Value};
 use synctrack_graph::GraphSource;
-use synctrack_nn::RbfSpec;
-use synctrack_plant::{DisturbanceSpec, UncertaintySpec, XCell50Params};
+use synctrack_plant::{DisturbanceSpec, UncertaintySpec};
+
+use crate::reference::Sinusoid;
 
 /// A complete scenario: team, graph, models, controller, communication, integration, output.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -60,23 +61,18 @@ pub struct ScenarioSpec {
     pub metrics: MetricsSpec,
 }
 
-/// Which plant model the followers use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum PlantModel {
-    /// The X-Cell 50 helicopter, vertical flight (the paper's (27)).
-    Xcell50,
-}
-
 /// The followers' plants.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlantSpec {
-    /// The model.
-    pub model: PlantModel,
-    /// Its parameters (missing fields take the documented defaults).
+    /// The model, a registered plant name. Built in: `xcell50` (the paper's helicopter),
+    /// `chain` (a chain of integrators), `quadrotor_altitude` (a quadrotor's altitude
+    /// channel). `synctrack schema` lists every choice with its parameters.
+    pub model: String,
+    /// The model's parameters, checked by the model's own type (for `xcell50` missing fields
+    /// take the paper's values; default `{}`).
     #[serde(default)]
-    pub params: XCell50Params,
+    pub params: Value,
     /// One physical initial state per follower, in order 1..=N. Give this or
     /// `initial_spread`.
     #[serde(default)]
@@ -100,22 +96,9 @@ pub struct InitialSpread {
     pub seed: Option<u64>,
 }
 
-/// `h_ref(t) = offset + amplitude · sin(frequency · t + phase)`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct SinusoidSpec {
-    /// Constant part.
-    pub offset: f64,
-    /// Amplitude (a negative amplitude flips the sine).
-    #[serde(default)]
-    pub amplitude: f64,
-    /// Angular frequency (rad/s).
-    #[serde(default)]
-    pub frequency: f64,
-    /// Phase (rad).
-    #[serde(default)]
-    pub phase: f64,
-}
+/// `h_ref(t) = offset + amplitude · sin(frequency · t + phase)`: the reference crate's own
+/// [`Sinusoid`].
+pub type SinusoidSpec = Sinusoid;
 
 /// The leader: the all-pole filter `gain / (s^ρ + a_{ρ−1} s^{ρ−1} + … + a_0)` driven by h_ref.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -132,49 +115,23 @@ pub struct ReferenceSpec {
     pub initial_state: Vec<f64>,
 }
 
-/// Which law the followers run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum LawKind {
-    /// The paper's synchronized law (13)–(14) on the neighbours' averages.
-    #[default]
-    #[serde(alias = "synchronised", alias = "synchronized", alias = "paper")]
-    Sync,
-    /// The same law without the NN term.
-    NoNn,
-    /// Every follower tracks the leader directly with the paper's law.
-    FullInformation,
+fn default_law() -> String {
+    "sync".into()
 }
 
-/// The control law's parameters (the paper's (6), (13), (14)).
+/// The per-agent control law: `law` names a registered law, the other fields are that law's
+/// own (checked by its type). Built in: `sync` (the paper's law; aliases `synchronised`,
+/// `synchronized`, `paper`), `no_nn` and `full_information`, which share the fields
+/// `lambda`, `k`, `gamma1`, `sigma1`, `gamma2`, `sigma2`, `u_max`, `control_direction`
+/// (default: the plant's sign of g), `discretisation` and `nn` (the RBF network).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
     /// Which law (default `sync`).
-    #[serde(default)]
-    pub law: LawKind,
-    /// Λ = (λ_1, …, λ_{ρ−1}) of s = λ_1 z̄_1 + … + z̄_ρ; its polynomial must be Hurwitz.
-    pub lambda: Vec<f64>,
-    /// Gain k > 0 on s.
-    pub k: f64,
-    /// Adaptation gain γ1 > 0 of φ̂.
-    pub gamma1: f64,
-    /// Leakage σ1 > 0 of φ̂.
-    pub sigma1: f64,
-    /// Adaptation gain γ2 > 0 of θ̂.
-    pub gamma2: f64,
-    /// Leakage σ2 > 0 of θ̂.
-    pub sigma2: f64,
-    /// Saturation |u| ≤ u_max (input units: mrad for the X-Cell 50).
-    pub u_max: f64,
-    /// Sign of g(x), ±1 (default: the plant's control direction).
-    #[serde(default)]
-    pub control_direction: Option<f64>,
-    /// Adaptation step over a period: `euler` (the paper) or `exponential`.
-    #[serde(default)]
-    pub discretisation: Discretisation,
-    /// The RBF network.
-    pub nn: RbfSpec,
+    #[serde(default = "default_law")]
+    pub law: String,
+    /// The law's own fields.
+    #[serde(flatten)]
+    pub params: Map<String, Value>,
 }
 
 /// One link's delay.

@@ -1,0 +1,518 @@
+//! Plants and laws by name: what a scenario file's `plant.model` and `controller.law` choose.
+//!
+//! A [`Registry`] maps names to builders. [`Registry::builtin`] holds `xcell50`, `chain` and
+//! `quadrotor_altitude`, and the paper's law `sync` (aliases `synchronised`, `synchronized`,
+//! `paper`) with its baselines `no_nn` and `full_information`. A user crate adds its own
+//! with [`Registry::plant`] and [`Registry::law`]; each parses its own section of the file
+//! with its own serde type (so its errors carry the JSON path), and the registry's
+//! [`Registry::json_schema`] documents every choice.
+//!
+//! ```
+//! use synctrack_control::{ControlLaw, ControlOutput, Observation};
+//! use synctrack_sim::scenario::{Registry, Scenario};
+//!
+//! /// A proportional law on the filtered error, with its gain from the scenario file.
+//! #[derive(Clone, serde::Deserialize, schemars::JsonSchema)]
+//! #[serde(deny_unknown_fields)]
+//! struct Pd { lambda: Vec<f64>, k: f64 }
+//! impl ControlLaw for Pd {
+//!     fn relative_degree(&self) -> usize { self.lambda.len() + 1 }
+//!     fn control(&mut self, o: &Observation<'_>) -> ControlOutput {
+//!         let rho = self.relative_degree();
+//!         let e = |m: usize| o.x[m] - o.reference[m];
+//!         let s = (0..rho - 1).map(|m| self.lambda[m] * e(m)).sum::<f64>() + e(rho - 1);
+//!         ControlOutput { u: -self.k * s, s, saturated: false }
+//!     }
+//!     fn adapt(&mut self, _dt: f64) {}
+//! }
+//!
+//! let mut registry = Registry::builtin();
+//! registry.law("pd", "u = −k s", |p: Pd, _ctx| Ok(p));
+//! assert!(registry.law_names().contains(&"pd".to_string()));
+//! let text = r#"{"name": "pd", "horizon": 1, "sample_period": 0.01,
+//!   "graph": {"followers": 1, "edges": [{"from": 0, "to": 1}]},
+//!   "plant": {"model": "chain", "params": {"order": 1, "g0": 1}, "initial_states": [[0]]},
+//!   "reference": {"denominator": [1, 1], "gain": 1, "h_ref": {"offset": 1},
+//!                 "initial_state": [1]},
+//!   "controller": {"law": "pd", "lambda": [], "k": 5, "kp": 1}}"#;
+//! let err = Scenario::from_str_with(text, "inline", &registry).unwrap_err();
+//! assert!(err.to_string().contains("controller.kp"), "{err}");
+//! let ok = text.replace(r#", "kp": 1"#, "");
+//! let outcome = Scenario::from_str_with(&ok, "inline", &registry).unwrap().run(&mut []).unwrap();
+//! assert!(outcome.error.is_none());
+//! ```
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::sync::Arc;
+
+use schemars::JsonSchema;
+use serde::de::DeserializeOwned;
+use serde_json::{Map, Value};
+use synctrack_control::{ControlLaw, ReferenceMode, SyncLaw};
+use synctrack_nn::RbfNetwork;
+use synctrack_plant::{Plant, UncertaintySpec};
+
+use crate::error::{InvalidField, SimError};
+use crate::observe::Observer;
+use crate::pipeline::{RunOutcome, RunSetup, run};
+use crate::runner::Team;
+
+/// What a plant builder knows besides its own parameters.
+#[derive(Debug, Clone, Copy)]
+pub struct PlantContext<'a> {
+    /// Number of followers N: return one plant per follower.
+    pub followers: usize,
+    /// The scenario seed.
+    pub seed: u64,
+    /// The scenario's `uncertainty` section, if any (a plant that cannot be perturbed
+    /// should reject it).
+    pub uncertainty: Option<&'a UncertaintySpec>,
+}
+
+/// What a law builder knows about the plants it will control.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LawContext {
+    /// Number of followers N.
+    pub followers: usize,
+    /// The plants' relative degree ρ.
+    pub relative_degree: usize,
+    /// The plants' internal dimension dim η.
+    pub internal_dim: usize,
+    /// The plants' sign of g(x), ±1.
+    pub control_direction: f64,
+    /// The scenario seed.
+    pub seed: u64,
+}
+
+/// The followers' plants, erased over the plant type so that a scenario can hold any.
+pub trait PlantTeam: Send + Sync {
+    /// Number of plants.
+    fn followers(&self) -> usize;
+    /// State dimension n.
+    fn state_dim(&self) -> usize;
+    /// Relative degree ρ.
+    fn relative_degree(&self) -> usize;
+    /// Internal dimension dim η.
+    fn internal_dim(&self) -> usize;
+    /// Sign of g(x).
+    fn control_direction(&self) -> f64;
+    /// Why state `x` is outside follower `agent`'s (0-based) envelope, if it is.
+    fn envelope_violation(&self, agent: usize, x: &[f64]) -> Option<String>;
+    /// `(b(x), g(x))` of follower `agent` (0-based): each follower may have its own
+    /// parameters.
+    fn normal_form(&self, agent: usize, x: &[f64]) -> (f64, f64);
+    /// Run these plants with `laws` from `initial_states` on `setup`.
+    fn run(
+        &self,
+        setup: &RunSetup,
+        initial_states: &[Vec<f64>],
+        laws: LawTeam,
+        extra: &mut [&mut dyn Observer],
+    ) -> Result<RunOutcome, SimError>;
+}
+
+/// A team's laws. The paper's law keeps its own variant so that it stays monomorphised (and
+/// inlined) on every plant; any other law runs behind a `Box<dyn ControlLaw>`.
+pub enum LawTeam {
+    /// `sync`, `no_nn`, `full_information`.
+    Paper(Vec<SyncLaw<RbfNetwork>>),
+    /// Any other law.
+    Custom(Vec<Box<dyn ControlLaw>>),
+}
+
+/// One validated law, cloned into a fresh team for every run.
+pub trait LawPrototype: Send + Sync {
+    /// N fresh laws (initial adaptive state).
+    fn team(&self, followers: usize) -> LawTeam;
+    /// Which reference the law asks for.
+    fn reference_mode(&self) -> ReferenceMode;
+    /// Its saturation, if any.
+    fn input_limit(&self) -> Option<f64>;
+    /// Its diagnostics.
+    fn diagnostic_names(&self) -> Vec<String>;
+}
+
+/// [`PlantTeam`] for any concrete plant type.
+pub(crate) struct Plants<P>(pub Vec<P>);
+
+impl<P: Plant + Clone + 'static> PlantTeam for Plants<P> {
+    fn followers(&self) -> usize {
+        self.0.len()
+    }
+    fn state_dim(&self) -> usize {
+        self.0[0].state_dim()
+    }
+    fn relative_degree(&self) -> usize {
+        self.0[0].relative_degree()
+    }
+    fn internal_dim(&self) -> usize {
+        self.0[0].internal_dim()
+    }
+    fn control_direction(&self) -> f64 {
+        self.0[0].control_direction()
+    }
+    fn envelope_violation(&self, agent: usize, x: &[f64]) -> Option<String> {
+        self.0[agent].envelope_violation(x).map(|v| v.to_string())
+    }
+    fn normal_form(&self, agent: usize, x: &[f64]) -> (f64, f64) {
+        self.0[agent].normal_form(x)
+    }
+    fn run(
+        &self,
+        setup: &RunSetup,
+        initial_states: &[Vec<f64>],
+        laws: LawTeam,
+        extra: &mut [&mut dyn Observer],
+    ) -> Result<RunOutcome, SimError> {
+        let (plants, initial_states) = (self.0.clone(), initial_states.to_vec());
+        match laws {
+            LawTeam::Paper(laws) => run(
+                setup,
+                Team {
+                    plants,
+                    laws,
+                    initial_states,
+                },
+                extra,
+            ),
+            LawTeam::Custom(laws) => run(
+                setup,
+                Team {
+                    plants,
+                    laws,
+                    initial_states,
+                },
+                extra,
+            ),
+        }
+    }
+}
+
+/// The paper's law as a prototype.
+pub(crate) struct PaperLaw(pub SyncLaw<RbfNetwork>);
+
+impl LawPrototype for PaperLaw {
+    fn team(&self, followers: usize) -> LawTeam {
+        LawTeam::Paper(vec![self.0.clone(); followers])
+    }
+    fn reference_mode(&self) -> ReferenceMode {
+        self.0.reference_mode()
+    }
+    fn input_limit(&self) -> Option<f64> {
+        self.0.input_limit()
+    }
+    fn diagnostic_names(&self) -> Vec<String> {
+        self.0.diagnostic_names()
+    }
+}
+
+/// Any other law as a prototype.
+struct CustomLaw<L>(L);
+
+impl<L: ControlLaw + Clone + Sync + 'static> LawPrototype for CustomLaw<L> {
+    fn team(&self, followers: usize) -> LawTeam {
+        LawTeam::Custom(
+            (0..followers)
+                .map(|_| Box::new(self.0.clone()) as Box<dyn ControlLaw>)
+                .collect(),
+        )
+    }
+    fn reference_mode(&self) -> ReferenceMode {
+        self.0.reference_mode()
+    }
+    fn input_limit(&self) -> Option<f64> {
+        self.0.input_limit()
+    }
+    fn diagnostic_names(&self) -> Vec<String> {
+        self.0.diagnostic_names()
+    }
+}
+
+/// Builds the plants from `plant.params` (absolute JSON paths in errors).
+pub(crate) type PlantBuild =
+    dyn Fn(&Value, &PlantContext<'_>) -> Result<Arc<dyn PlantTeam>, InvalidField> + Send + Sync;
+/// Builds a law from the `controller` object less `law` (absolute paths in errors), pushing
+/// warnings.
+pub(crate) type LawBuild = dyn Fn(
+        &Map<String, Value>,
+        &LawContext,
+        &mut Vec<String>,
+    ) -> Result<Arc<dyn LawPrototype>, InvalidField>
+    + Send
+    + Sync;
+
+struct Entry<B: ?Sized> {
+    description: String,
+    schema: Value,
+    build: Arc<B>,
+    /// The canonical name, for an alias.
+    alias_of: Option<String>,
+}
+
+/// Named plants and laws. Cheap to clone (builders are shared).
+#[derive(Clone, Default)]
+pub struct Registry {
+    plants: BTreeMap<String, Arc<Entry<PlantBuild>>>,
+    laws: BTreeMap<String, Arc<Entry<LawBuild>>>,
+}
+
+impl fmt::Debug for Registry {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Registry")
+            .field("plants", &self.plants.keys().collect::<Vec<_>>())
+            .field("laws", &self.laws.keys().collect::<Vec<_>>())
+            .finish()
+    }
+}
+
+/// Parse `value` as `T`, errors with their JSON path under `prefix`.
+pub(crate) fn parse_section<T: DeserializeOwned>(
+    value: &Value,
+    prefix: &str,
+) -> Result<T, InvalidField> {
+    let value = if value.is_null() {
+        Value::Object(Map::new())
+    } else {
+        value.clone()
+    };
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let inner = e.path().to_string();
+        let path = if inner == "." {
+            prefix.to_owned()
+        } else {
+            format!("{prefix}.{inner}")
+        };
+        InvalidField::new(path, e.into_inner().to_string())
+    })
+}
+
+/// `section.field` for a relative path (`""` or `"."` is the section itself).
+fn under(section: &str, e: InvalidField) -> InvalidField {
+    let path = match e.path.as_str() {
+        "" | "." => section.to_owned(),
+        p => format!("{section}.{p}"),
+    };
+    InvalidField::new(path, e.reason)
+}
+
+fn schema_of<T: JsonSchema>() -> Value {
+    serde_json::to_value(schemars::schema_for!(T)).unwrap_or(Value::Null)
+}
+
+impl Registry {
+    /// No plants and no laws.
+    pub fn empty() -> Self {
+        Self::default()
+    }
+
+    /// The built-in plants (`xcell50`, `chain`, `quadrotor_altitude`) and laws (`sync` and
+    /// its aliases, `no_nn`, `full_information`).
+    pub fn builtin() -> Self {
+        let mut r = Self::empty();
+        super::builtin::register(&mut r);
+        r
+    }
+
+    /// Register plant `name`: `build` gets `plant.params` parsed as `T` (`{}` when absent)
+    /// and returns one plant per follower. Its errors' paths are relative to `plant.params`
+    /// (`mass`, or `""` for the section). Replaces an earlier entry of that name.
+    pub fn plant<T, P, F>(&mut self, name: &str, description: &str, build: F) -> &mut Self
+    where
+        T: DeserializeOwned + JsonSchema,
+        P: Plant + Clone + 'static,
+        F: Fn(T, &PlantContext<'_>) -> Result<Vec<P>, InvalidField> + Send + Sync + 'static,
+    {
+        let b = move |v: &Value, ctx: &PlantContext<'_>| {
+            let params: T = parse_section(v, "plant.params")?;
+            let plants = build(params, ctx).map_err(|e| under("plant.params", e))?;
+            if plants.len() != ctx.followers || plants.is_empty() {
+                return Err(InvalidField::new(
+                    "plant",
+                    format!(
+                        "the `{}` builder made {} plants for {} followers",
+                        "plant",
+                        plants.len(),
+                        ctx.followers
+                    ),
+                ));
+            }
+            Ok(Arc::new(Plants(plants)) as Arc<dyn PlantTeam>)
+        };
+        self.plant_raw(name, description, schema_of::<T>(), Arc::new(b))
+    }
+
+    /// Register law `name`: `build` gets the `controller` object less `law` parsed as `T`,
+    /// and returns one law, cloned for every follower. Its errors' paths are relative to
+    /// `controller`. Replaces an earlier entry of that name.
+    pub fn law<T, L, F>(&mut self, name: &str, description: &str, build: F) -> &mut Self
+    where
+        T: DeserializeOwned + JsonSchema,
+        L: ControlLaw + Clone + Sync + 'static,
+        F: Fn(T, &LawContext) -> Result<L, InvalidField> + Send + Sync + 'static,
+    {
+        let b = move |m: &Map<String, Value>, ctx: &LawContext, _w: &mut Vec<String>| {
+            let params: T = parse_section(&Value::Object(m.clone()), "controller")?;
+            let law = build(params, ctx).map_err(|e| under("controller", e))?;
+            Ok(Arc::new(CustomLaw(law)) as Arc<dyn LawPrototype>)
+        };
+        self.law_raw(name, description, schema_of::<T>(), Arc::new(b))
+    }
+
+    pub(crate) fn plant_raw(
+        &mut self,
+        name: &str,
+        description: &str,
+        schema: Value,
+        build: Arc<PlantBuild>,
+    ) -> &mut Self {
+        let e = Entry {
+            description: description.to_owned(),
+            schema,
+            build,
+            alias_of: None,
+        };
+        self.plants.insert(name.to_owned(), Arc::new(e));
+        self
+    }
+
+    pub(crate) fn law_raw(
+        &mut self,
+        name: &str,
+        description: &str,
+        schema: Value,
+        build: Arc<LawBuild>,
+    ) -> &mut Self {
+        let e = Entry {
+            description: description.to_owned(),
+            schema,
+            build,
+            alias_of: None,
+        };
+        self.laws.insert(name.to_owned(), Arc::new(e));
+        self
+    }
+
+    /// Let `alias` name the law `name` (an error if `name` is not registered).
+    pub fn law_alias(&mut self, alias: &str, name: &str) -> Result<&mut Self, SimError> {
+        let e = self
+            .laws
+            .get(name)
+            .ok_or_else(|| SimError::Setup(format!("no law `{name}` to alias")))?;
+        let a = Entry {
+            description: format!("alias of `{name}`"),
+            schema: e.schema.clone(),
+            build: Arc::clone(&e.build),
+            alias_of: Some(name.to_owned()),
+        };
+        self.laws.insert(alias.to_owned(), Arc::new(a));
+        Ok(self)
+    }
+
+    /// Registered plant names, sorted.
+    pub fn plant_names(&self) -> Vec<String> {
+        self.plants.keys().cloned().collect()
+    }
+
+    /// Registered law names (aliases included), sorted.
+    pub fn law_names(&self) -> Vec<String> {
+        self.laws.keys().cloned().collect()
+    }
+
+    /// The canonical name of law `name` (itself unless it is an alias).
+    pub fn canonical_law<'a>(&'a self, name: &'a str) -> Option<&'a str> {
+        let e = self.laws.get(name)?;
+        Some(e.alias_of.as_deref().unwrap_or(name))
+    }
+
+    pub(crate) fn build_plants(
+        &self,
+        model: &str,
+        params: &Value,
+        ctx: &PlantContext<'_>,
+    ) -> Result<Arc<dyn PlantTeam>, InvalidField> {
+        let e = self.plants.get(model).ok_or_else(|| {
+            InvalidField::new(
+                "plant.model",
+                format!(
+                    "unknown plant `{model}`; known: {}",
+                    self.plant_names().join(", ")
+                ),
+            )
+        })?;
+        (e.build)(params, ctx)
+    }
+
+    pub(crate) fn build_law(
+        &self,
+        law: &str,
+        params: &Map<String, Value>,
+        ctx: &LawContext,
+        warnings: &mut Vec<String>,
+    ) -> Result<Arc<dyn LawPrototype>, InvalidField> {
+        let e = self.laws.get(law).ok_or_else(|| {
+            InvalidField::new(
+                "controller.law",
+                format!(
+                    "unknown law `{law}`; known: {}",
+                    self.law_names().join(", ")
+                ),
+            )
+        })?;
+        (e.build)(params, ctx, warnings)
+    }
+
+    /// The scenario JSON Schema with every registered choice: `plant` is one of the plants
+    /// (`model` and its `params`), `controller` one of the laws (`law` and its fields).
+    pub fn json_schema(&self) -> Value {
+        let mut root = schema_of::<super::ScenarioSpec>();
+        let mut defs = root
+            .get_mut("$defs")
+            .and_then(Value::as_object_mut)
+            .map(std::mem::take)
+            .unwrap_or_default();
+        let plants = self.plants.iter().map(|(name, e)| {
+            let params = absorb_defs(e.schema.clone(), &mut defs);
+            serde_json::json!({
+                "description": e.description,
+                "properties": { "model": { "const": name }, "params": params },
+                "required": ["model"],
+            })
+        });
+        let plants: Vec<Value> = plants.collect();
+        let laws = self.laws.iter().map(|(name, e)| {
+            let mut schema = absorb_defs(e.schema.clone(), &mut defs);
+            if let Some(props) = schema.get_mut("properties").and_then(Value::as_object_mut) {
+                props.insert("law".into(), serde_json::json!({ "const": name }));
+            }
+            if let Some(d) = schema.as_object_mut() {
+                d.insert("description".into(), Value::String(e.description.clone()));
+            }
+            schema
+        });
+        let laws: Vec<Value> = laws.collect();
+        for (def, choices) in [("PlantSpec", plants), ("ControllerSpec", laws)] {
+            if let Some(d) = defs.get_mut(def).and_then(Value::as_object_mut) {
+                d.insert("oneOf".into(), Value::Array(choices));
+            }
+        }
+        if let Some(r) = root.as_object_mut() {
+            r.insert("$defs".into(), Value::Object(defs));
+        }
+        root
+    }
+}
+
+/// Move a sub-schema's `$defs` into the root's and drop its `$schema`.
+fn absorb_defs(mut schema: Value, defs: &mut Map<String, Value>) -> Value {
+    if let Some(obj) = schema.as_object_mut() {
+        obj.remove("$schema");
+        obj.remove("title");
+        if let Some(Value::Object(sub)) = obj.remove("$defs") {
+            for (k, v) in sub {
+                defs.entry(k).or_insert(v);
+            }
+        }
+    }
+    schema
+}

@@ -16,7 +16,7 @@ mod common;
 use std::sync::Arc;
 
 use common::{Chain, Sinusoid, params, run_chain};
-use synctrack_control::{ControlLaw, Discretisation, SyncLaw, SyncLawParams};
+use synctrack_control::{Discretisation, SyncLaw, SyncLawParams};
 use synctrack_nn::{Approximator, CentreLayout, RbfSpec};
 
 const GAMMA2: f64 = 10.0;

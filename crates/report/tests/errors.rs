@@ -31,7 +31,7 @@ fn empty_trace_is_rejected_naming_the_figure() {
 #[test]
 fn short_column_is_named_with_its_agent() {
     let mut tr = paper_like(3);
-    tr.agents[1].eta.truncate(10);
+    tr.agents[1].eta[0].truncate(10);
     let dir = out_dir("err-ragged");
     let err = internal_figure(
         &tr,

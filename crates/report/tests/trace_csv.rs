@@ -29,20 +29,35 @@ fn reads_known_values_from_shuffled_columns() {
     assert_eq!(a1.y, vec![4.3, 4.31, 4.32]);
     assert_eq!(a1.u, vec![75.6, 75.5, 75.4]);
     assert_eq!(a1.s, vec![1.0, 0.9, 0.8]);
-    assert_eq!(a1.theta_norm, vec![0.0, 0.1, 0.2]);
-    assert_eq!(a1.phi_hat, vec![0.0, 0.01, 0.02]);
-    assert_eq!(a1.eta, vec![95.3567, 95.36, 95.37]);
+    // The law's diagnostics, in the order they first appear in the header.
+    assert_eq!(tr.diagnostic_names, ["theta_norm", "phi_hat"]);
+    assert_eq!(a1.diagnostics[0], vec![0.0, 0.1, 0.2]);
+    assert_eq!(a1.diagnostics[1], vec![0.0, 0.01, 0.02]);
+    assert_eq!(a1.eta, vec![vec![95.3567, 95.36, 95.37]]);
     let a2 = &tr.agents[1];
     assert_eq!(a2.y, vec![4.8, 4.79, 4.78]);
     assert_eq!(&a2.u[..2], &[-3.5, -3.0]); // spaces around a cell are trimmed
     assert!(a2.u[2].is_nan()); // a diverged run's NaN is kept
-    assert_eq!(a2.eta, vec![95.3567, 95.35, 95.34]);
+    assert_eq!(a2.eta1(), Some(&[95.3567, 95.35, 95.34][..]));
     assert_eq!(tr.u_limit, None);
 }
 
 #[test]
 fn missing_column_is_named() {
-    let text = GOOD.replace("phi_hat_2", "phi_2");
+    // Every per-follower column present for one follower must be there for all: without
+    // `phi_hat_2`, follower 2 lacks a diagnostic that follower 1 has.
+    let text = GOOD
+        .replace(",phi_hat_2,", ",")
+        .lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            if !l.starts_with("u_2") {
+                cells.remove(13);
+            }
+            cells.join(",")
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
     let path = write("missing", &text);
     let err = read_trace_csv(&path).unwrap_err();
     assert!(

@@ -5,9 +5,11 @@
 //! fixture comes with what the answer must be.
 //!
 //! - [`chain`]: the chain of integrators of `synctrack-plant` as a test plant
-//!   ([`chain_plant`]), and [`sampled_linear_loop`], the exact sampled closed loop of a pure
-//!   chain under a linear state feedback held over each period (the closed form tests check
-//!   runs of the `chain` scenario plant against).
+//!   ([`chain_plant`]); [`sampled_linear_loop`], the exact sampled closed loop of a pure
+//!   chain under a linear state feedback held over each period; and
+//!   [`sampled_consensus_loop`], the same for a team of double integrators on a graph under
+//!   the paper's no-NN law (the closed form that runs of `scenarios/chain.json` are checked
+//!   against).
 //! - [`LinearLaw`]: `u = bias + Σ_m gains[m] (y_r^(m) − x_m) + y_r^(ρ)`, which can log what it
 //!   saw and publishes the number of `adapt` calls as its diagnostic `adapted`.
 //! - [`Parabola`]: the reference `y_d = a + b t + c t²/2` in closed form.
@@ -26,7 +28,7 @@ use synctrack_sim::observe::TraceRecorder;
 use synctrack_sim::reference::Reference;
 use synctrack_sim::{NoDisturbance, RunConfig, RunStats, Runner, Stopped, Team, Trace};
 
-pub use chain::{chain_plant, sampled_linear_loop};
+pub use chain::{chain_plant, sampled_consensus_loop, sampled_linear_loop};
 
 /// What a law saw at one sample.
 #[derive(Debug, Clone, PartialEq)]

@@ -20,7 +20,8 @@ pub fn out_dir(name: &str) -> PathBuf {
 /// y_i = y_d + c_i e^{−t} with offsets c_i spread over [−1.2, 1.9] m; inputs decaying to the
 /// trim 75.6 mrad; ‖θ̂_i‖ rising to i/n; φ̂_i rising to 0.5 i/n; η_i settling at 95.36 rad/s.
 pub fn paper_like(n: usize) -> Trace {
-    let mut tr = Trace::new(n);
+    let names = vec!["theta_norm".to_string(), "phi_hat".to_string()];
+    let mut tr = Trace::with_layout((1..=n).collect(), 1, names);
     tr.u_limit = Some(400.0);
     for k in 0..=4000 {
         let t = k as f64 * 0.01;
@@ -36,10 +37,9 @@ pub fn paper_like(n: usize) -> Trace {
                 75.6 - 300.0 * c / 1.9 * (-2.0 * t).exp() * (3.0 * t).cos() + 2.0 * (t + i).sin(),
             );
             a.s.push(c * e);
-            a.theta_norm.push(i / n as f64 * (1.0 - (-t / 4.0).exp()));
-            a.phi_hat
-                .push(0.5 * i / n as f64 * (1.0 - (-t / 8.0).exp()));
-            a.eta.push(95.3567 + 0.04 * c * e + 0.01 * (t + i).sin());
+            a.diagnostics[0].push(i / n as f64 * (1.0 - (-t / 4.0).exp()));
+            a.diagnostics[1].push(0.5 * i / n as f64 * (1.0 - (-t / 8.0).exp()));
+            a.eta[0].push(95.3567 + 0.04 * c * e + 0.01 * (t + i).sin());
         }
     }
     tr

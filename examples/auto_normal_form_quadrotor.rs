@@ -12,10 +12,14 @@
 //! ω' = (ω_h + k_m u − ω) / τ,          y = z
 //! ```
 //!
-//! [`Quadrotor`] writes only `f(x)`, `g(x)` and `h(x)`, once, generic over the dual-number
-//! type `D` ([`ControlAffineSystem`]); [`AutoNormalForm`] finds the relative degree and
-//! computes `y, y', y''`, `b(x)` and `g(x)` of `y''' = b(x) + g(x) u` by nested dual numbers.
-//! The program prints the relative degree and checks everything against the hand derivation
+//! [`Quadrotor`] (synctrack-plant; the model behind the scenario plant `quadrotor_altitude`)
+//! writes only `f(x)`, `g(x)` and `h(x)`, once, generic over the dual-number type `D`
+//! ([`synctrack_plant::ControlAffineSystem`]); [`QuadrotorParams::validate`] wraps it in
+//! [`synctrack_plant::AutoNormalForm`] (the plant [`QuadrotorAltitude`]), which finds the
+//! relative degree and computes `y, y', y''`, `b(x)` and `g(x)` of `y''' = b(x) + g(x) u` by
+//! nested dual numbers. The program confirms the relative degree over a spread of rotor
+//! speeds, prints it and checks everything against the hand derivation, written here from
+//! the model's parameters ([`Quadrotor::params`], [`Quadrotor::thrust`]):
 //!
 //! ```text
 //! y'' = c_T ω² / m − g₀ − (c_d / m) w
@@ -25,121 +29,30 @@
 //!
 //! (the gain depends on the state, and vanishes at ω = 0, where the relative degree is not
 //! defined: the program shows that error too). Then three quadrotors on the chain
-//! `0 → 1 → 2 → 3`, each with [`SyncLaw`] and a 30-node RBF network, track a filtered sine
-//! through the [`Runner`].
+//! `0 → 1 → 2 → 3`, each with [`SyncLaw`] and a 30-node RBF network, track a filtered sine,
+//! flown by [`synctrack_sim::run`] on a [`RunSetup`]; the errors are the run's metrics.
 //!
 //! Exits with status 1 if the relative degree is not 3, the automatic and hand values differ
-//! by more than 1e-12 (relative), or some quadrotor is more than 5 mm off `y_d` after 10 s.
+//! by more than 1e-12 (relative), the run does not complete or some quadrotor is more than
+//! 5 mm off `y_d` after 10 s.
 //!
 //! Run with `cargo run -p synctrack-examples --example auto_normal_form_quadrotor`.
 
-use std::borrow::Cow;
 use std::error::Error;
 use std::sync::Arc;
 
 use synctrack_control::{Discretisation, LawVariant, SyncLaw, SyncLawParams};
 use synctrack_graph::generate;
-use synctrack_nn::{CentreLayout, RbfNetwork, RbfSpec};
-use synctrack_plant::num_dual::DualNum;
-use synctrack_plant::{
-    AutoNormalForm, ControlAffineSystem, EnvelopeViolation, Limit, Plant, first_non_finite,
-    relative_degree_at,
-};
-use synctrack_sim::comm::{CommModel, Topology};
-use synctrack_sim::metrics::MetricsAccumulator;
+use synctrack_nn::{CentreLayout, RbfSpec};
+use synctrack_plant::{Plant, Quadrotor, QuadrotorAltitude, QuadrotorParams, relative_degree_at};
 use synctrack_sim::reference::{FilterReference, Sinusoid};
-use synctrack_sim::{NoDisturbance, RunConfig, Runner, Team};
+use synctrack_sim::{RunOutcome, RunSetup, Team, run};
 
 const FOLLOWERS: usize = 3;
 const PERIOD: f64 = 1e-3;
 const HORIZON: f64 = 20.0;
 /// Errors count from this time on (s).
 const AFTER: f64 = 10.0;
-
-/// The altitude channel of a quadrotor (all four rotors lumped into one).
-#[derive(Debug, Clone)]
-struct Quadrotor {
-    /// Mass m (kg).
-    mass: f64,
-    /// Gravity g₀ (m/s²).
-    gravity: f64,
-    /// Thrust coefficient c_T (N s²/rad²).
-    thrust: f64,
-    /// Linear drag c_d (N s/m).
-    drag: f64,
-    /// Motor time constant τ (s).
-    tau: f64,
-    /// Motor gain k_m (rad/s per % of throttle).
-    motor_gain: f64,
-    /// Rotor speed at hover throttle, ω_h (rad/s).
-    hover_speed: f64,
-}
-
-impl Quadrotor {
-    /// 1 kg, hovering at ω = 400 rad/s and 50 % throttle; ±50 % moves ω by ±400 rad/s.
-    fn new() -> Self {
-        let (mass, gravity, hover) = (1.0, 9.81, 400.0);
-        Self {
-            mass,
-            gravity,
-            thrust: mass * gravity / (hover * hover),
-            drag: 0.3,
-            tau: 0.05,
-            motor_gain: hover / 50.0,
-            hover_speed: hover,
-        }
-    }
-
-    /// The hand derivation: `(y, y', y'')` and `(b, g)` at `x`.
-    fn hand_normal_form(&self, x: &[f64]) -> ([f64; 3], (f64, f64)) {
-        let (m, ct, cd, tau, km) = (self.mass, self.thrust, self.drag, self.tau, self.motor_gain);
-        let (w, omega) = (x[1], x[2]);
-        let y2 = ct * omega * omega / m - self.gravity - cd / m * w;
-        let b = 2.0 * ct * omega * (self.hover_speed - omega) / (m * tau) - cd / m * y2;
-        let g = 2.0 * ct * km * omega / (m * tau);
-        ([x[0], w, y2], (b, g))
-    }
-}
-
-impl ControlAffineSystem for Quadrotor {
-    fn state_dim(&self) -> usize {
-        3
-    }
-    fn drift<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], f: &mut [D]) {
-        f[0] = x[1];
-        f[1] =
-            x[2] * x[2] * (self.thrust / self.mass) - self.gravity - x[1] * (self.drag / self.mass);
-        f[2] = (-x[2] + self.hover_speed) * (1.0 / self.tau);
-    }
-    fn input_field<D: DualNum<Primitive = f64> + Copy>(&self, _x: &[D], g: &mut [D]) {
-        g[0] = D::from(0.0);
-        g[1] = D::from(0.0);
-        g[2] = D::from(self.motor_gain / self.tau);
-    }
-    fn output<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D]) -> D {
-        x[0]
-    }
-    /// The model holds while the rotors spin forwards (g > 0) and below their limit.
-    fn envelope_violation(&self, x: &[f64]) -> Option<EnvelopeViolation> {
-        let bound = |value: f64, limit: Limit| EnvelopeViolation {
-            index: 2,
-            quantity: self.state_label(2),
-            value,
-            limit,
-        };
-        first_non_finite(x)
-            .or_else(|| (x[2] <= 20.0).then(|| bound(x[2], Limit::Min(20.0))))
-            .or_else(|| (x[2] > 1500.0).then(|| bound(x[2], Limit::Max(1500.0))))
-    }
-    fn state_label(&self, index: usize) -> Cow<'static, str> {
-        Cow::Borrowed(match index {
-            0 => "altitude z (m)",
-            1 => "vertical speed w (m/s)",
-            2 => "rotor speed ω (rad/s)",
-            _ => "x[?]",
-        })
-    }
-}
 
 fn check(ok: bool, claim: &str) -> Result<(), Box<dyn Error>> {
     if ok {
@@ -149,12 +62,24 @@ fn check(ok: bool, claim: &str) -> Result<(), Box<dyn Error>> {
     }
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
-    // The normal form, found at the hover and confirmed over a spread of rotor speeds.
-    let hover = [1.5, 0.0, 400.0];
+/// The hand derivation for `q`: `(y, y', y'')` and `(b, g)` at `x`.
+fn hand_normal_form(q: &Quadrotor, x: &[f64]) -> ([f64; 3], (f64, f64)) {
+    let p = q.params();
+    let (m, ct, cd, tau, km) = (p.mass, q.thrust(), p.drag, p.tau, p.motor_gain);
+    let (w, omega) = (x[1], x[2]);
+    let y2 = ct * omega * omega / m - p.gravity - cd / m * w;
+    let b = 2.0 * ct * omega * (p.hover_speed - omega) / (m * tau) - cd / m * y2;
+    let g = 2.0 * ct * km * omega / (m * tau);
+    ([x[0], w, y2], (b, g))
+}
+
+/// The plant crate's quadrotor (default parameters: 1 kg, hovering at 400 rad/s), its normal
+/// form confirmed over a spread of rotor speeds, checked against the hand derivation.
+fn normal_form() -> Result<QuadrotorAltitude, Box<dyn Error>> {
     let samples = [[0.0, -3.0, 100.0], [5.0, 2.0, 700.0], [-1.0, 0.5, 1400.0]];
-    let plant: AutoNormalForm<Quadrotor> =
-        AutoNormalForm::new(Quadrotor::new(), &hover)?.verified_over(samples)?;
+    let plant = QuadrotorParams::default()
+        .validate()?
+        .verified_over(samples)?;
     println!(
         "quadrotor altitude: relative degree {}, control direction {:+}, internal dim {}",
         plant.relative_degree(),
@@ -172,7 +97,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         let mut derivs = [0.0; 3];
         plant.output_derivatives(&x, &mut derivs);
         let (b, g) = plant.normal_form(&x);
-        let (hand, (hb, hg)) = plant.system().hand_normal_form(&x);
+        let (hand, (hb, hg)) = hand_normal_form(plant.system(), &x);
         println!("at x = {x:?}:");
         for (k, (a, e)) in derivs.iter().zip(hand).enumerate() {
             println!("  y^({k}) = {a:+.15e}   hand {e:+.15e}");
@@ -190,15 +115,19 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     // With the rotors stopped, g(x) and every L_g L_f^k h vanish: no relative degree.
     match relative_degree_at::<Quadrotor, 8>(plant.system(), &[1.0, 0.0, 0.0], 1e-10) {
-        Ok((rho, _)) => {
-            return Err(format!("expected no relative degree at ω = 0, got {rho}").into());
+        Ok((rho, _)) => Err(format!("expected no relative degree at ω = 0, got {rho}").into()),
+        Err(e) => {
+            println!("at ω = 0: {e}");
+            Ok(plant)
         }
-        Err(e) => println!("at ω = 0: {e}"),
     }
+}
 
-    // Closed loop: three quadrotors on a chain, the paper's law with an RBF network on
-    // Z = (y, y', y'', z̄1, z̄2, z̄3, y_r''').
-    let nn: RbfNetwork = RbfSpec {
+/// Three quadrotors on a chain, hovering at 1.2, 1.6 and 1.8 m, with the paper's law and an
+/// RBF network on `Z = (y, y', y'', z̄1, z̄2, z̄3, y_r''')`, tracking `8 / (s + 2)³` driven by
+/// `1.5 + 0.5 sin(0.8 t)` from rest at 1.5 m.
+fn fly(plant: QuadrotorAltitude) -> Result<(RunSetup, RunOutcome), Box<dyn Error>> {
+    let nn = RbfSpec {
         inputs: 7,
         nodes: Some(30),
         layout: CentreLayout::halton(),
@@ -221,36 +150,43 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     .validate()?;
     let law = SyncLaw::new(&params, Arc::new(nn), plant.internal_dim())?;
+    let initial_states = [1.2, 1.6, 1.8].map(|z| plant.system().hover(z).to_vec());
     let team = Team {
         plants: vec![plant; FOLLOWERS],
         laws: vec![law; FOLLOWERS],
-        initial_states: vec![
-            vec![1.2, 0.0, 400.0],
-            vec![1.6, 0.0, 400.0],
-            vec![1.8, 0.0, 400.0],
-        ],
+        initial_states: initial_states.to_vec(),
     };
-    // y_d: 8 / (s + 2)³ driven by 1.5 + 0.5 sin(0.8 t), starting at rest at 1.5 m.
     let h_ref = Sinusoid {
         offset: 1.5,
         amplitude: 0.5,
         frequency: 0.8,
         phase: 0.0,
     };
-    let reference = FilterReference::new(&[1.0, 6.0, 12.0, 8.0], 8.0, h_ref);
-    let mut runner = Runner::new(
-        team,
-        Box::new(reference),
+    let reference = FilterReference::new(&[1.0, 6.0, 12.0, 8.0], 8.0, h_ref)?;
+    let graph = generate::chain(FOLLOWERS)?;
+    let setup = RunSetup::new(
+        "quadrotors",
+        &graph,
+        PERIOD,
+        HORIZON,
+        reference,
         vec![1.5, 0.0, 0.0],
-        CommModel::ideal(Topology::from_graph(&generate::chain(FOLLOWERS)?)),
-        NoDisturbance,
-        RunConfig::new(PERIOD, (HORIZON / PERIOD).round() as u64),
-    )?;
-    let mut metrics = MetricsAccumulator::new(FOLLOWERS, 10, AFTER);
-    runner.run(&mut [&mut metrics])?;
-    let m = metrics.metrics();
-    println!("three quadrotors on 0 → 1 → 2 → 3, paper law, {HORIZON} s:");
-    for a in &m.tracking.per_agent {
+    )?
+    .with_record(10, (1..=FOLLOWERS).collect())?
+    .with_metrics_after(AFTER)?;
+    let outcome = run(&setup, team, &mut [])?;
+    Ok((setup, outcome))
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let plant = normal_form()?;
+    let (setup, outcome) = fly(plant)?;
+    let summary = outcome.summary(&setup);
+    println!(
+        "three quadrotors on 0 → 1 → 2 → 3, paper law, {HORIZON} s: status {}, t_final {} s",
+        summary.status, summary.t_final
+    );
+    for a in &summary.tracking.per_agent {
         println!(
             "  quadrotor {}: max |y − y_d| = {:.3e} m, rms {:.3e} m over t ≥ {AFTER} s",
             a.agent, a.max_abs_error, a.rms_error
@@ -258,13 +194,14 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     println!(
         "  max |u| = {:.1} %, saturated fraction {:.4}, max ‖θ̂‖ = {:.2}, max φ̂ = {:.2}",
-        m.control.max_abs_u,
-        m.control.saturated_fraction,
-        m.adaptation.max_theta_norm,
-        m.adaptation.max_phi_hat
+        summary.control.max_abs_u,
+        summary.control.saturated_fraction,
+        summary.adaptation.max("theta_norm").unwrap_or(f64::NAN),
+        summary.adaptation.max("phi_hat").unwrap_or(f64::NAN)
     );
+    check(outcome.error.is_none(), "the run completes")?;
     check(
-        m.tracking.max_abs_error < 0.005,
+        summary.tracking.max_abs_error < 0.005,
         "every quadrotor within 5 mm of y_d after 10 s",
     )?;
     println!("ok: all checks passed");

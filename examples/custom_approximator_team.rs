@@ -12,11 +12,13 @@
 //! the law does not know,
 //! `y'' = −9.81 sin y − 0.8 y' + 3 + (2 + cos y) u` ([`NormalFormPlant`]), on the acyclic
 //! graph `0 → 1 → 2 → 3 → 4`, `1 → 3`, tracking a filtered sine. A third run drops the NN
-//! term ([`LawVariant::NoNn`]) to show what the approximators buy.
+//! term ([`LawVariant::NoNn`]) to show what the approximators buy. Each team is flown by
+//! [`synctrack_sim::run`] on a [`RunSetup`], so the user's approximator gets the same
+//! `summary.json` as a scenario file's run.
 //!
-//! Prints the largest and RMS tracking errors over `t ≥ 10 s` for each; exits with status 1
-//! unless `|ψ|² = 11`, both NN runs keep every error below 1 cm and both beat the run
-//! without NN.
+//! Prints, from each run's summary, the largest and RMS tracking errors over `t ≥ 10 s` and
+//! the law's adaptation maxima; exits with status 1 unless `|ψ|² = 11`, every run completes,
+//! both NN runs keep every error below 1 cm and both beat the run without NN.
 //!
 //! Run with `cargo run -p synctrack-examples --example custom_approximator_team`.
 
@@ -25,12 +27,11 @@ use std::sync::Arc;
 
 use synctrack_control::{Discretisation, LawVariant, SyncLaw, SyncLawParams};
 use synctrack_graph::{Edge, Graph};
-use synctrack_nn::{Approximator, CentreLayout, RbfSpec};
+use synctrack_nn::{Approximator, CentreLayout, RbfNetwork, RbfSpec};
 use synctrack_plant::NormalFormPlant;
-use synctrack_sim::comm::{CommModel, Topology};
-use synctrack_sim::metrics::{Metrics, MetricsAccumulator};
+use synctrack_sim::output::Summary;
 use synctrack_sim::reference::{FilterReference, Sinusoid};
-use synctrack_sim::{NoDisturbance, RunConfig, Runner, Team};
+use synctrack_sim::{RunSetup, Team, run};
 
 const FOLLOWERS: usize = 4;
 const PERIOD: f64 = 1e-3;
@@ -76,12 +77,13 @@ fn pendulum() -> Result<Pendulum, Box<dyn Error>> {
     Ok(NormalFormPlant::new(2, b, g, 1.0)?)
 }
 
-/// Run the team with the law's NN term given by `nn` (unused for `LawVariant::NoNn`).
+/// Run the team with the law's NN term given by `nn` (unused for `LawVariant::NoNn`), and
+/// return its `summary.json` contents.
 fn fly<A: Approximator + 'static>(
     graph: &Graph,
     nn: Arc<A>,
     variant: LawVariant,
-) -> Result<Metrics, Box<dyn Error>> {
+) -> Result<Summary, Box<dyn Error>> {
     let params = SyncLawParams {
         lambda: vec![3.0],
         k: 2.0,
@@ -113,22 +115,23 @@ fn fly<A: Approximator + 'static>(
         frequency: 1.5,
         phase: 0.0,
     };
-    let reference = FilterReference::new(&[1.0, 4.0, 4.0], 4.0, h_ref);
-    let mut runner = Runner::new(
-        team,
-        Box::new(reference),
+    let reference = FilterReference::new(&[1.0, 4.0, 4.0], 4.0, h_ref)?;
+    let setup = RunSetup::new(
+        "pendulums",
+        graph,
+        PERIOD,
+        HORIZON,
+        reference,
         vec![0.5, 0.0],
-        CommModel::ideal(Topology::from_graph(graph)),
-        NoDisturbance,
-        RunConfig::new(PERIOD, (HORIZON / PERIOD).round() as u64),
-    )?;
-    let mut metrics = MetricsAccumulator::new(FOLLOWERS, 10, AFTER);
-    runner.run(&mut [&mut metrics])?;
-    Ok(metrics.metrics())
+    )?
+    .with_record(10, (1..=FOLLOWERS).collect())?
+    .with_metrics_after(AFTER)?;
+    Ok(run(&setup, team, &mut [])?.summary(&setup))
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
-    // Z = (y, y', z̄1, z̄2, y_r''): five inputs, 30 Halton centres in normalised units.
+/// The library's 30-node Halton RBF network on `Z = (y, y', z̄1, z̄2, y_r'')`, five inputs
+/// in normalised units.
+fn rbf_network() -> Result<RbfNetwork, Box<dyn Error>> {
     let spec = RbfSpec {
         inputs: 5,
         nodes: Some(30),
@@ -137,13 +140,11 @@ fn main() -> Result<(), Box<dyn Error>> {
         offset: Some(vec![0.5, 0.0, 0.0, 0.0, 0.0]),
         scale: Some(vec![1.0, 1.0, 0.2, 0.5, 2.0]),
     };
-    let rbf = Arc::new(spec.validate()?);
-    // Two harmonics per input: 1 + 2·2·5 = 21 functions, |ψ|² = 1 + 2·5 = 11 everywhere.
-    let fourier = Arc::new(AdditiveFourier {
-        offset: vec![0.5, 0.0, 0.0, 0.0, 0.0],
-        scale: vec![1.0, 1.0, 0.2, 0.5, 2.0],
-        order: 2,
-    });
+    Ok(spec.validate()?)
+}
+
+/// The largest `||ψ|² − 11|` of the Fourier basis over a few inputs.
+fn psi_square_error(fourier: &AdditiveFourier) -> f64 {
     let mut psi = vec![0.0; fourier.num_basis()];
     let mut worst = 0.0f64;
     for z in [
@@ -154,6 +155,38 @@ fn main() -> Result<(), Box<dyn Error>> {
         fourier.basis(&z, &mut psi);
         worst = worst.max((psi.iter().map(|p| p * p).sum::<f64>() - 11.0).abs());
     }
+    worst
+}
+
+/// One line of a run's summary: status, errors, per-agent maxima, adaptation maxima.
+fn print_run(name: &str, s: &Summary) {
+    let per_agent: Vec<String> = s
+        .tracking
+        .per_agent
+        .iter()
+        .map(|a| format!("{:.2e}", a.max_abs_error))
+        .collect();
+    println!(
+        "  {name:<29} {}: max |y − y_d| = {:.3e}, rms {:.3e}, per agent [{}], \
+         max ‖θ̂‖ = {:.2}, max φ̂ = {:.2}",
+        s.status,
+        s.tracking.max_abs_error,
+        s.tracking.rms_error,
+        per_agent.join(", "),
+        s.adaptation.max("theta_norm").unwrap_or(f64::NAN),
+        s.adaptation.max("phi_hat").unwrap_or(f64::NAN)
+    );
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let rbf = Arc::new(rbf_network()?);
+    // Two harmonics per input: 1 + 2·2·5 = 21 functions, |ψ|² = 1 + 2·5 = 11 everywhere.
+    let fourier = Arc::new(AdditiveFourier {
+        offset: vec![0.5, 0.0, 0.0, 0.0, 0.0],
+        scale: vec![1.0, 1.0, 0.2, 0.5, 2.0],
+        order: 2,
+    });
+    let worst = psi_square_error(&fourier);
     println!(
         "additive Fourier basis: {} inputs, {} functions, ||ψ|² − 11| ≤ {worst:.1e}; \
          RBF network: {} functions",
@@ -161,7 +194,6 @@ fn main() -> Result<(), Box<dyn Error>> {
         fourier.num_basis(),
         rbf.num_basis()
     );
-
     let edges = [(0, 1), (1, 2), (2, 3), (1, 3), (3, 4)];
     let graph = Graph::new(
         FOLLOWERS,
@@ -183,29 +215,18 @@ fn main() -> Result<(), Box<dyn Error>> {
         ("no NN term", fly(&graph, rbf, LawVariant::NoNn)?),
     ];
     println!("four pendulums, paper law, {HORIZON} s, errors over t ≥ {AFTER} s:");
-    for (name, m) in &runs {
-        let per_agent: Vec<String> = m
-            .tracking
-            .per_agent
-            .iter()
-            .map(|a| format!("{:.2e}", a.max_abs_error))
-            .collect();
-        println!(
-            "  {name:<29} max |y − y_d| = {:.3e}, rms {:.3e}, per agent [{}], max ‖θ̂‖ = {:.2}",
-            m.tracking.max_abs_error,
-            m.tracking.rms_error,
-            per_agent.join(", "),
-            m.adaptation.max_theta_norm
-        );
+    for (name, s) in &runs {
+        print_run(name, s);
     }
 
-    let (custom, library, plain) = (
-        runs[0].1.tracking.max_abs_error,
-        runs[1].1.tracking.max_abs_error,
-        runs[2].1.tracking.max_abs_error,
-    );
+    let error = |k: usize| runs[k].1.tracking.max_abs_error;
+    let (custom, library, plain) = (error(0), error(1), error(2));
     let checks = [
         (worst < 1e-12, "|ψ|² of the Fourier basis is 11 everywhere"),
+        (
+            runs.iter().all(|(_, s)| s.status == "ok"),
+            "every run completes",
+        ),
         (
             custom < 0.01,
             "the user approximator keeps every error below 1 cm",

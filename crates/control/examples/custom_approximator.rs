@@ -10,6 +10,8 @@
 
 use std::sync::Arc;
 
+use synctrack_plant::rk4::{Rhs, Scratch, rk4_advance};
+
 use synctrack_control::{ControlLaw, Observation, SyncLaw, SyncLawParams};
 use synctrack_nn::Approximator;
 
@@ -48,16 +50,23 @@ fn rhs(x: [f64; 2], u: f64, g: f64) -> [f64; 2] {
     [x[1], -2.0 * x[0].sin() - 0.5 * x[1] + g * u]
 }
 
+/// The plant with its input held, for the workspace's one RK4.
+struct Held {
+    u: f64,
+    g: f64,
+}
+
+impl Rhs for Held {
+    fn eval(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        let d = rhs([x[0], x[1]], self.u, self.g);
+        dx.copy_from_slice(&d);
+    }
+}
+
 fn rk4(x: [f64; 2], u: f64, g: f64, h: f64) -> [f64; 2] {
-    let add = |a: [f64; 2], b: [f64; 2], c: f64| [a[0] + c * b[0], a[1] + c * b[1]];
-    let k1 = rhs(x, u, g);
-    let k2 = rhs(add(x, k1, h / 2.0), u, g);
-    let k3 = rhs(add(x, k2, h / 2.0), u, g);
-    let k4 = rhs(add(x, k3, h), u, g);
-    [
-        x[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-        x[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-    ]
+    let mut y = x;
+    rk4_advance(&Held { u, g }, 0.0, h, 1, &mut y, &mut Scratch::new(2));
+    y
 }
 
 fn run(

@@ -109,7 +109,7 @@ impl ChainOfIntegrators {
     /// The same chain whose envelope is `|y| ≤ y_max` (`y_max > 0`; infinite by default):
     /// beyond it the runner stops the run as diverged.
     pub fn with_output_bound(mut self, y_max: f64) -> Result<Self, PlantError> {
-        if !(y_max > 0.0) {
+        if y_max.is_nan() || y_max <= 0.0 {
             return Err(invalid("y_max", format!("must be > 0 (got {y_max})")));
         }
         self.y_max = y_max;

@@ -18,6 +18,8 @@
 //! - [`AutoNormalForm`]: give `ẋ = f(x) + g(x) u`, `y = h(x)` once, generic over num-dual
 //!   numbers ([`ControlAffineSystem`]); the relative degree, `y … y^(ρ-1)`, b and g follow
 //!   by exact automatic differentiation.
+//! - [`rk4`]: the workspace's one classical RK4 (fixed substeps, allocation-free), which the
+//!   runner integrates every plant with.
 //! - [`UncertaintySpec`] (seeded per-agent parameter perturbation) and [`DisturbanceSpec`] →
 //!   [`Disturbance`] (zero, constant, sinusoid, band-limited noise in the input channel).
 //!
@@ -39,6 +41,7 @@ mod error;
 mod generic;
 mod plant;
 mod quadrotor;
+pub mod rk4;
 mod uncertainty;
 mod xcell;
 

@@ -2,23 +2,12 @@
 //! eigenvalues and the values (g, b, u, pitch, a_th) stated in model.md.
 
 use nalgebra::SMatrix;
+use synctrack_plant::rk4::{Held, Scratch, rk4_advance};
 use synctrack_plant::{Plant, XCell50};
 
-/// A plain classical RK4 step of the plant with constant input.
+/// One classical RK4 step of the plant with constant input (the workspace's one RK4).
 fn rk4_step(p: &XCell50, x: &mut [f64; 5], u: f64, dt: f64) {
-    let f = |y: &[f64; 5]| -> [f64; 5] {
-        let mut d = [0.0; 5];
-        p.rhs(y, u, &mut d);
-        d
-    };
-    let add = |y: &[f64; 5], k: &[f64; 5], s: f64| std::array::from_fn(|i| y[i] + s * k[i]);
-    let k1 = f(x);
-    let k2 = f(&add(x, &k1, dt / 2.0));
-    let k3 = f(&add(x, &k2, dt / 2.0));
-    let k4 = f(&add(x, &k3, dt));
-    for i in 0..5 {
-        x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
+    rk4_advance(&Held::new(p, u), 0.0, dt, 1, x, &mut Scratch::new(5));
 }
 
 #[test]

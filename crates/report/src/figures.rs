@@ -235,7 +235,7 @@ pub fn weights_plot(trace: &Trace, opts: &FigureOptions) -> LinePlot {
         _ => trace.diagnostic_names[d].clone(),
     };
     let panels = shown_diagnostics(trace, opts).into_iter().map(|d| {
-        let mut panel = Panel::new(&l.time, &label(d));
+        let mut panel = Panel::new(&l.time, label(d));
         for &(k, i) in &team.drawn {
             let y = trace.agents[k].diagnostics[d].clone();
             panel.push(team.series(i, trace.t.clone(), y, opts));

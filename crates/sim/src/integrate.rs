@@ -13,11 +13,7 @@
 
 use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
 
-/// A first-order system `dx/dt = f(t, x)` of fixed dimension.
-pub trait Rhs {
-    /// Evaluate `dx = f(t, x)`; `x.len() == dx.len()`.
-    fn eval(&self, t: f64, x: &[f64], dx: &mut [f64]);
-}
+pub use synctrack_plant::rk4::{Rhs, Scratch, rk4_advance, rk4_step};
 
 /// The integration method, validated (substeps ≥ 1, tolerances positive and finite).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,76 +56,6 @@ impl Integrator {
 impl Default for Integrator {
     fn default() -> Self {
         Integrator::Rk4 { substeps: 1 }
-    }
-}
-
-/// Work buffers for one integration, sized once for a state dimension.
-#[derive(Debug, Clone)]
-pub struct Scratch {
-    k1: Vec<f64>,
-    k2: Vec<f64>,
-    k3: Vec<f64>,
-    k4: Vec<f64>,
-    tmp: Vec<f64>,
-}
-
-impl Scratch {
-    /// Buffers for states of dimension `dim`.
-    pub fn new(dim: usize) -> Self {
-        Self {
-            k1: vec![0.0; dim],
-            k2: vec![0.0; dim],
-            k3: vec![0.0; dim],
-            k4: vec![0.0; dim],
-            tmp: vec![0.0; dim],
-        }
-    }
-}
-
-/// One classical RK4 step of size `h` from `t`, in place.
-#[inline]
-pub fn rk4_step<S: Rhs + ?Sized>(sys: &S, t: f64, h: f64, x: &mut [f64], w: &mut Scratch) {
-    let n = x.len();
-    let (k1, k2, k3, k4, tmp) = (
-        &mut w.k1[..n],
-        &mut w.k2[..n],
-        &mut w.k3[..n],
-        &mut w.k4[..n],
-        &mut w.tmp[..n],
-    );
-    let half = 0.5 * h;
-    sys.eval(t, x, k1);
-    for j in 0..n {
-        tmp[j] = x[j] + half * k1[j];
-    }
-    sys.eval(t + half, tmp, k2);
-    for j in 0..n {
-        tmp[j] = x[j] + half * k2[j];
-    }
-    sys.eval(t + half, tmp, k3);
-    for j in 0..n {
-        tmp[j] = x[j] + h * k3[j];
-    }
-    sys.eval(t + h, tmp, k4);
-    let sixth = h / 6.0;
-    for j in 0..n {
-        x[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
-    }
-}
-
-/// `substeps` RK4 steps covering `[t0, t0 + dt]`, in place.
-#[inline]
-pub fn rk4_advance<S: Rhs + ?Sized>(
-    sys: &S,
-    t0: f64,
-    dt: f64,
-    substeps: u32,
-    x: &mut [f64],
-    w: &mut Scratch,
-) {
-    let h = dt / f64::from(substeps);
-    for j in 0..substeps {
-        rk4_step(sys, t0 + f64::from(j) * h, h, x, w);
     }
 }
 

@@ -659,5 +659,26 @@ fn law_contract<L: ControlLaw>(laws: &[L]) -> Result<(ReferenceMode, Vec<String>
             )));
         }
     }
+    check_diagnostic_names(&names)?;
     Ok((mode, names))
+}
+
+/// Diagnostic names become trace.csv column stems (`NAME_i`) and summary keys (`max_NAME`):
+/// lower-case identifiers, distinct, and none of the runner's own columns.
+fn check_diagnostic_names(names: &[String]) -> Result<(), SimError> {
+    for (k, n) in names.iter().enumerate() {
+        let ident = n.starts_with(|c: char| c.is_ascii_lowercase())
+            && n.chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        let reserved = ["t", "y_d", "y", "u", "s"].contains(&n.as_str())
+            || n.strip_prefix("eta")
+                .is_some_and(|d| d.is_empty() || d.chars().all(|c| c.is_ascii_digit()));
+        if !ident || reserved || names[..k].contains(n) {
+            return Err(SimError::Setup(format!(
+                "the law's diagnostic `{n}` must be a distinct lower-case identifier \
+                 ([a-z][a-z0-9_]*) other than t, y_d, y, u, s and eta…"
+            )));
+        }
+    }
+    Ok(())
 }

@@ -127,3 +127,58 @@ fn a_law_that_checks_another_internal_dimension_is_refused() {
         "{msg}"
     );
 }
+
+/// A law whose diagnostics are given by name.
+#[derive(Clone)]
+struct Named(Vec<String>);
+
+impl synctrack_control::ControlLaw for Named {
+    fn relative_degree(&self) -> usize {
+        2
+    }
+    fn control(
+        &mut self,
+        _obs: &synctrack_control::Observation<'_>,
+    ) -> synctrack_control::ControlOutput {
+        synctrack_control::ControlOutput::default()
+    }
+    fn adapt(&mut self, _dt: f64) {}
+    fn diagnostic_names(&self) -> Vec<String> {
+        self.0.clone()
+    }
+}
+
+#[test]
+fn diagnostic_names_that_would_break_the_trace_columns_are_refused() {
+    let run = |names: &[&str]| {
+        let law = Named(names.iter().map(|n| n.to_string()).collect());
+        Runner::new(
+            Team {
+                plants: vec![chain_plant(2, 1e6); 2],
+                laws: vec![law; 2],
+                initial_states: vec![vec![0.0, 0.0]; 2],
+            },
+            Box::new(Parabola(0.0, 0.0, 0.0)),
+            vec![],
+            CommModel::ideal(chain_topology(2)),
+            NoDisturbance,
+            RunConfig::new(0.1, 2),
+        )
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+    };
+    assert!(run(&["gain", "k_hat2"]).is_ok());
+    for bad in [
+        &["y"][..],
+        &["eta"],
+        &["eta3"],
+        &["Gain"],
+        &["2x"],
+        &["a-b"],
+        &[""],
+        &["k", "k"],
+    ] {
+        let msg = run(bad).unwrap_err();
+        assert!(msg.contains("diagnostic"), "{bad:?}: {msg}");
+    }
+}

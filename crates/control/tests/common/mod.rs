@@ -6,6 +6,7 @@ use synctrack_control::{
     ControlLaw, ControlOutput, Observation, ReferenceMode, SyncLaw, SyncLawParams,
 };
 use synctrack_nn::Approximator;
+use synctrack_plant::rk4::{Rhs, Scratch, rk4_advance};
 
 /// `y^(ρ) = −Σ_j a_j y^(j) + g u` (x = (y, …, y^(ρ−1))): a chain of integrators with linear
 /// drift, ρ = `a.len()`, no internal dynamics.
@@ -27,40 +28,24 @@ impl Chain {
     pub fn top(&self, x: &[f64], u: f64) -> f64 {
         self.drift(x) + self.g * u
     }
-    fn rhs(&self, x: &[f64], u: f64, dx: &mut [f64]) {
-        let r = self.rho();
-        dx[..r - 1].copy_from_slice(&x[1..]);
-        dx[r - 1] = self.top(x, u);
+    /// Classical RK4 over `dt` with `sub` substeps, u held (the workspace's one RK4).
+    pub fn step(&self, x: &mut [f64], u: f64, dt: f64, sub: u32) {
+        let held = HeldChain { chain: self, u };
+        rk4_advance(&held, 0.0, dt, sub, x, &mut Scratch::new(x.len()));
     }
-    /// Classical RK4 over `dt` with `sub` substeps, u held.
-    pub fn step(&self, x: &mut [f64], u: f64, dt: f64, sub: usize) {
-        let r = self.rho();
-        let h = dt / sub as f64;
-        let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
-            vec![0.0; r],
-            vec![0.0; r],
-            vec![0.0; r],
-            vec![0.0; r],
-            vec![0.0; r],
-        );
-        for _ in 0..sub {
-            self.rhs(x, u, &mut k1);
-            for j in 0..r {
-                tmp[j] = x[j] + 0.5 * h * k1[j];
-            }
-            self.rhs(&tmp, u, &mut k2);
-            for j in 0..r {
-                tmp[j] = x[j] + 0.5 * h * k2[j];
-            }
-            self.rhs(&tmp, u, &mut k3);
-            for j in 0..r {
-                tmp[j] = x[j] + h * k3[j];
-            }
-            self.rhs(&tmp, u, &mut k4);
-            for j in 0..r {
-                x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
-        }
+}
+
+/// The chain with its input held, as the RK4's right-hand side.
+struct HeldChain<'a> {
+    chain: &'a Chain,
+    u: f64,
+}
+
+impl Rhs for HeldChain<'_> {
+    fn eval(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        let r = self.chain.rho();
+        dx[..r - 1].copy_from_slice(&x[1..]);
+        dx[r - 1] = self.chain.top(x, self.u);
     }
 }
 

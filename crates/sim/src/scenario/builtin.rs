@@ -13,7 +13,8 @@ use synctrack_plant::{
 };
 
 use super::registry::{
-    LawContext, LawPrototype, PaperLaw, PlantContext, PlantTeam, Plants, Registry, parse_section,
+    LawBuild, LawContext, LawPrototype, PaperLaw, PlantContext, PlantTeam, Plants, Registry,
+    parse_section,
 };
 use crate::error::InvalidField;
 
@@ -152,37 +153,30 @@ fn sync_params(
     Ok((p, nn))
 }
 
-fn sync_law(
-    variant: LawVariant,
-) -> impl Fn(
-    &Map<String, Value>,
-    &LawContext,
-    &mut Vec<String>,
-) -> Result<Arc<dyn LawPrototype>, InvalidField>
-+ Send
-+ Sync
-+ 'static {
-    move |m, ctx, warnings| {
-        let (params, nn) = sync_params(m, variant, ctx, warnings)?;
-        let law = params
-            .validate()
-            .map_err(|e| control_error("controller", e))?;
-        if law.relative_degree() != ctx.relative_degree {
-            return Err(InvalidField::new(
-                "controller.lambda",
-                format!(
-                    "gives relative degree {}, the plant has {}",
-                    law.relative_degree(),
-                    ctx.relative_degree
-                ),
-            ));
-        }
-        let spec: RbfSpec = parse_section(&nn, "controller.nn")?;
-        let nn = Arc::new(spec.validate().map_err(|e| nn_error("controller.nn", e))?);
-        let law =
-            SyncLaw::new(&law, nn, ctx.internal_dim).map_err(|e| control_error("controller", e))?;
-        Ok(Arc::new(PaperLaw(law)) as Arc<dyn LawPrototype>)
-    }
+fn sync_law(variant: LawVariant) -> Arc<LawBuild> {
+    Arc::new(
+        move |m: &Map<String, Value>, ctx: &LawContext, warnings: &mut Vec<String>| {
+            let (params, nn) = sync_params(m, variant, ctx, warnings)?;
+            let law = params
+                .validate()
+                .map_err(|e| control_error("controller", e))?;
+            if law.relative_degree() != ctx.relative_degree {
+                return Err(InvalidField::new(
+                    "controller.lambda",
+                    format!(
+                        "gives relative degree {}, the plant has {}",
+                        law.relative_degree(),
+                        ctx.relative_degree
+                    ),
+                ));
+            }
+            let spec: RbfSpec = parse_section(&nn, "controller.nn")?;
+            let nn = Arc::new(spec.validate().map_err(|e| nn_error("controller.nn", e))?);
+            let law = SyncLaw::new(&law, nn, ctx.internal_dim)
+                .map_err(|e| control_error("controller", e))?;
+            Ok(Arc::new(PaperLaw(law)) as Arc<dyn LawPrototype>)
+        },
+    )
 }
 
 /// The schema of the paper law's `controller` object: [`SyncLawParams`] with `nn`
@@ -262,12 +256,7 @@ pub(crate) fn register(r: &mut Registry) {
         ),
     ];
     for (name, variant, description) in laws {
-        r.law_raw(
-            name,
-            description,
-            sync_schema(),
-            Arc::new(sync_law(variant)),
-        );
+        r.law_raw(name, description, sync_schema(), sync_law(variant));
     }
     for alias in ["synchronised", "synchronized", "paper"] {
         // `sync` was registered just above.

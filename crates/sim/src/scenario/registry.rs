@@ -229,6 +229,26 @@ impl<L: ControlLaw + Clone + Sync + 'static> LawPrototype for CustomLaw<L> {
     }
 }
 
+/// A user's law must fit the plants it will control.
+fn fits<L: ControlLaw>(law: &L, ctx: &LawContext) -> Result<(), InvalidField> {
+    let rho = law.relative_degree();
+    let dim = law.internal_dim();
+    if rho != ctx.relative_degree || dim.is_some_and(|d| d != ctx.internal_dim) {
+        return Err(InvalidField::new(
+            "controller.law",
+            format!(
+                "the law is built for relative degree {rho}{}, the plants have {} (internal \
+                 dimension {})",
+                dim.map(|d| format!(" and internal dimension {d}"))
+                    .unwrap_or_default(),
+                ctx.relative_degree,
+                ctx.internal_dim
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Builds the plants from `plant.params` (absolute JSON paths in errors).
 pub(crate) type PlantBuild =
     dyn Fn(&Value, &PlantContext<'_>) -> Result<Arc<dyn PlantTeam>, InvalidField> + Send + Sync;
@@ -323,6 +343,7 @@ impl Registry {
         P: Plant + Clone + 'static,
         F: Fn(T, &PlantContext<'_>) -> Result<Vec<P>, InvalidField> + Send + Sync + 'static,
     {
+        let model = name.to_owned();
         let b = move |v: &Value, ctx: &PlantContext<'_>| {
             let params: T = parse_section(v, "plant.params")?;
             let plants = build(params, ctx).map_err(|e| under("plant.params", e))?;
@@ -330,8 +351,7 @@ impl Registry {
                 return Err(InvalidField::new(
                     "plant",
                     format!(
-                        "the `{}` builder made {} plants for {} followers",
-                        "plant",
+                        "the `{model}` builder made {} plants for {} followers",
                         plants.len(),
                         ctx.followers
                     ),
@@ -344,7 +364,9 @@ impl Registry {
 
     /// Register law `name`: `build` gets the `controller` object less `law` parsed as `T`,
     /// and returns one law, cloned for every follower. Its errors' paths are relative to
-    /// `controller`. Replaces an earlier entry of that name.
+    /// `controller`. A law built for another relative degree or internal dimension than the
+    /// plants' ([`LawContext`]) is refused at `controller.law`. Replaces an earlier entry of
+    /// that name.
     pub fn law<T, L, F>(&mut self, name: &str, description: &str, build: F) -> &mut Self
     where
         T: DeserializeOwned + JsonSchema,
@@ -354,6 +376,7 @@ impl Registry {
         let b = move |m: &Map<String, Value>, ctx: &LawContext, _w: &mut Vec<String>| {
             let params: T = parse_section(&Value::Object(m.clone()), "controller")?;
             let law = build(params, ctx).map_err(|e| under("controller", e))?;
+            fits(&law, ctx)?;
             Ok(Arc::new(CustomLaw(law)) as Arc<dyn LawPrototype>)
         };
         self.law_raw(name, description, schema_of::<T>(), Arc::new(b))
@@ -491,9 +514,14 @@ impl Registry {
             schema
         });
         let laws: Vec<Value> = laws.collect();
-        for (def, choices) in [("PlantSpec", plants), ("ControllerSpec", laws)] {
+        // `model` is required, so exactly one plant matches; `law` defaults to `sync`, whose
+        // aliases and baselines share its fields, so a controller may match several laws.
+        for (def, key, choices) in [
+            ("PlantSpec", "oneOf", plants),
+            ("ControllerSpec", "anyOf", laws),
+        ] {
             if let Some(d) = defs.get_mut(def).and_then(Value::as_object_mut) {
-                d.insert("oneOf".into(), Value::Array(choices));
+                d.insert(key.into(), Value::Array(choices));
             }
         }
         if let Some(r) = root.as_object_mut() {

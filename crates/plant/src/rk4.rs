@@ -1,0 +1,118 @@
+//! Classical fourth-order Runge–Kutta with a fixed number of equal substeps: the one RK4 of
+//! the workspace. The runner integrates every plant with it (through `synctrack-sim`'s
+//! `Integrator`), and tests and examples that step a plant by hand use it too.
+//!
+//! It is the hot path: the runner calls it once per agent per sample, so it is generic (and
+//! monomorphised over the system) and allocation-free, with its work buffers in a
+//! [`Scratch`] sized once. Substep times are computed from their index (`t0 + j·h`), never by
+//! accumulation.
+//!
+//! ```
+//! use synctrack_plant::rk4::{Held, Scratch, rk4_advance};
+//! use synctrack_plant::ChainOfIntegrators;
+//!
+//! // y'' = 1 from rest: RK4 is exact for this polynomial flow, y(2) = 2.
+//! let plant = ChainOfIntegrators::constant(2, 0.0, 1.0).unwrap();
+//! let mut x = [0.0, 0.0];
+//! rk4_advance(&Held::new(&plant, 1.0), 0.0, 2.0, 4, &mut x, &mut Scratch::new(2));
+//! assert!((x[0] - 2.0).abs() < 1e-14 && (x[1] - 2.0).abs() < 1e-14);
+//! ```
+
+use crate::plant::Plant;
+
+/// A first-order system `dx/dt = f(t, x)` of fixed dimension.
+pub trait Rhs {
+    /// Evaluate `dx = f(t, x)`; `x.len() == dx.len()`.
+    fn eval(&self, t: f64, x: &[f64], dx: &mut [f64]);
+}
+
+/// A plant with its input held at `u` (no disturbance): `ẋ = f(x) + g(x) u`.
+#[derive(Debug, Clone, Copy)]
+pub struct Held<'a, P: ?Sized> {
+    plant: &'a P,
+    u: f64,
+}
+
+impl<'a, P: Plant + ?Sized> Held<'a, P> {
+    /// `plant` with input `u` held.
+    pub fn new(plant: &'a P, u: f64) -> Self {
+        Self { plant, u }
+    }
+}
+
+impl<P: Plant + ?Sized> Rhs for Held<'_, P> {
+    #[inline(always)]
+    fn eval(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        self.plant.rhs(x, self.u, dx);
+    }
+}
+
+/// Work buffers for one integration, sized once for a state dimension.
+#[derive(Debug, Clone)]
+pub struct Scratch {
+    k1: Vec<f64>,
+    k2: Vec<f64>,
+    k3: Vec<f64>,
+    k4: Vec<f64>,
+    tmp: Vec<f64>,
+}
+
+impl Scratch {
+    /// Buffers for states of dimension `dim`.
+    pub fn new(dim: usize) -> Self {
+        Self {
+            k1: vec![0.0; dim],
+            k2: vec![0.0; dim],
+            k3: vec![0.0; dim],
+            k4: vec![0.0; dim],
+            tmp: vec![0.0; dim],
+        }
+    }
+}
+
+/// One classical RK4 step of size `h` from `t`, in place.
+#[inline]
+pub fn rk4_step<S: Rhs + ?Sized>(sys: &S, t: f64, h: f64, x: &mut [f64], w: &mut Scratch) {
+    let n = x.len();
+    let (k1, k2, k3, k4, tmp) = (
+        &mut w.k1[..n],
+        &mut w.k2[..n],
+        &mut w.k3[..n],
+        &mut w.k4[..n],
+        &mut w.tmp[..n],
+    );
+    let half = 0.5 * h;
+    sys.eval(t, x, k1);
+    for j in 0..n {
+        tmp[j] = x[j] + half * k1[j];
+    }
+    sys.eval(t + half, tmp, k2);
+    for j in 0..n {
+        tmp[j] = x[j] + half * k2[j];
+    }
+    sys.eval(t + half, tmp, k3);
+    for j in 0..n {
+        tmp[j] = x[j] + h * k3[j];
+    }
+    sys.eval(t + h, tmp, k4);
+    let sixth = h / 6.0;
+    for j in 0..n {
+        x[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+    }
+}
+
+/// `substeps` RK4 steps covering `[t0, t0 + dt]`, in place.
+#[inline]
+pub fn rk4_advance<S: Rhs + ?Sized>(
+    sys: &S,
+    t0: f64,
+    dt: f64,
+    substeps: u32,
+    x: &mut [f64],
+    w: &mut Scratch,
+) {
+    let h = dt / f64::from(substeps);
+    for j in 0..substeps {
+        rk4_step(sys, t0 + f64::from(j) * h, h, x, w);
+    }
+}

@@ -47,7 +47,7 @@ struct SweepRunArgs {
     /// Worker threads (default: the number of CPUs).
     #[arg(long, value_name = "N")]
     jobs: Option<NonZeroUsize>,
-    /// Run only shard K of N (1-based), a deterministic part of the runs chosen by id.
+    /// Run only shard K of N (1-based): every N-th run in sorted id order (sizes within one).
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
     /// Continue the sweep in --out, skipping the runs already recorded.

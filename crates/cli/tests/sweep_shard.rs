@@ -1,6 +1,6 @@
 //! `--shard K/N` and `sweep merge`: the three shards of the smoke sweep are disjoint, follow
-//! the documented rule (id as a hex number, mod N, equals K - 1), and merge into exactly the
-//! full sweep; merge reports a missing shard (exit 1, listing its runs) and a shard given
+//! the documented rule (round-robin over the sorted ids), hold 4 runs each, and merge into
+//! exactly the full sweep; merge reports a missing shard (exit 1, listing its runs) and a shard given
 //! twice (duplicates, exit 1); a partial merge is completed with `--resume` and survives
 //! being merged again.
 
@@ -27,6 +27,7 @@ fn shards_partition_the_sweep_and_merge_reports_what_is_missing() {
     let full = tmp("shard_full");
     ok(&sweep(&smoke(), &full, &["--jobs", "2"]));
     let all: BTreeSet<String> = ids(&full).into_iter().collect();
+    let sorted: Vec<&String> = all.iter().collect();
 
     let dirs: Vec<PathBuf> = (1..=N).map(|k| tmp(&format!("shard_{k}_of_{N}"))).collect();
     let mut seen = Vec::new();
@@ -36,12 +37,15 @@ fn shards_partition_the_sweep_and_merge_reports_what_is_missing() {
             dir,
             &["--jobs", "2", "--shard", &format!("{k}/{N}")],
         ));
-        for id in ids(dir) {
-            assert_eq!(
-                u64::from_str_radix(&id, 16).unwrap() % N,
-                k - 1,
-                "{id} in shard {k}/{N}"
-            );
+        let mine = ids(dir);
+        assert_eq!(
+            mine.len(),
+            SMOKE_RUNS / N as usize,
+            "shard {k}/{N}: {mine:?}"
+        );
+        for id in mine {
+            let rank = sorted.iter().position(|s| **s == id).unwrap() as u64;
+            assert_eq!(rank % N, k - 1, "{id} in shard {k}/{N}");
             seen.push(id);
         }
     }

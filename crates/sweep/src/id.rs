@@ -78,18 +78,6 @@ pub fn run_id(params: &BTreeMap<String, Value>) -> String {
     hex
 }
 
-/// The number a shard assignment is taken from: the id read as a hex integer (the id is
-/// already a hash, so this is uniform). Ids that are not hex (never made here) are hashed.
-pub fn shard_key(id: &str) -> u64 {
-    match u64::from_str_radix(id, 16) {
-        Ok(key) if id.len() == ID_HEX_DIGITS => key,
-        _ => {
-            let hex = sha256_hex(id);
-            u64::from_str_radix(&hex[..ID_HEX_DIGITS], 16).unwrap_or(0)
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -127,11 +115,5 @@ mod tests {
         );
         // python3 -c 'import hashlib;print(hashlib.sha256(b"[[\"controller.k\",3.0],[\"seed\",1]]").hexdigest()[:16])'
         assert_eq!(run_id(&params), "242e4a92bbbabac5");
-    }
-
-    #[test]
-    fn shard_key_reads_the_id_as_hex() {
-        assert_eq!(shard_key("00000000000000ff"), 255);
-        assert_eq!(shard_key("ffffffffffffffff"), u64::MAX);
     }
 }

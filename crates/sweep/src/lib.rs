@@ -34,9 +34,11 @@
 //! assert_eq!(sweep.runs().len(), 6);
 //! let last = &sweep.runs()[5];
 //! assert_eq!(last.scenario(), json!({"controller": {"k": 10.0}, "seed": 1}));
-//! // Two shards split the runs between them.
-//! let halves: usize = (1..=2).map(|k| sweep.shard_runs(Shard::new(k, 2).unwrap()).count()).sum();
-//! assert_eq!(halves, 6);
+//! // Two shards split the runs between them, evenly.
+//! let halves: Vec<usize> = (1..=2)
+//!     .map(|k| sweep.shard_runs(Shard::new(k, 2).unwrap()).count())
+//!     .collect();
+//! assert_eq!(halves, [3, 3]);
 //! # Ok::<(), synctrack_sweep::SweepError>(())
 //! ```
 #![warn(missing_docs)]

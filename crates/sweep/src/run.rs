@@ -1,10 +1,11 @@
 //! Running a sweep: [`Executor`] (what one run is), [`Observer`] (progress), [`run_sweep`].
 
+use std::collections::HashSet;
 use std::fs::File;
 use std::io::Write;
 use std::num::NonZeroUsize;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::sync_channel;
@@ -176,18 +177,7 @@ pub fn run_sweep(
 
     let (mut file, results_path) = prepare_folder(sweep, options)?;
     let read = read_and_truncate(&mut file, &results_path)?;
-    let known: std::collections::HashSet<&str> = sweep.runs().iter().map(|r| r.id()).collect();
-    let mut done = std::collections::HashSet::new();
-    for (i, record) in read.records.iter().enumerate() {
-        if !known.contains(record.run.as_str()) {
-            return Err(SweepError::Corrupt {
-                file: results_path.display().to_string(),
-                line: i + 1,
-                reason: format!("run {} is not part of this sweep", record.run),
-            });
-        }
-        done.insert(record.run.clone());
-    }
+    let done = recorded_ids(sweep, &shard_runs, &read.records, &results_path)?;
     let pending: Vec<&RunSpec> = shard_runs
         .iter()
         .copied()
@@ -252,6 +242,38 @@ pub fn run_sweep(
         return Err(e);
     }
     Ok(outcome)
+}
+
+/// The ids recorded in the folder, each checked to be a run of this shard.
+fn recorded_ids(
+    sweep: &Sweep,
+    shard_runs: &[&RunSpec],
+    records: &[RunRecord],
+    results_path: &Path,
+) -> Result<HashSet<String>, SweepError> {
+    let known: HashSet<&str> = sweep.runs().iter().map(|r| r.id()).collect();
+    let mine: HashSet<&str> = shard_runs.iter().map(|r| r.id()).collect();
+    let mut done = HashSet::with_capacity(records.len());
+    for (i, record) in records.iter().enumerate() {
+        let reason = if !known.contains(record.run.as_str()) {
+            format!("run {} is not part of this sweep", record.run)
+        } else if !mine.contains(record.run.as_str()) {
+            format!(
+                "run {} belongs to another shard (a folder made by a version that dealt shards \
+                 by id modulo N?); use another --out folder",
+                record.run
+            )
+        } else {
+            done.insert(record.run.clone());
+            continue;
+        };
+        return Err(SweepError::Corrupt {
+            file: results_path.display().to_string(),
+            line: i + 1,
+            reason,
+        });
+    }
+    Ok(done)
 }
 
 /// Check every scenario of the shard, in parallel; the first invalid run in sweep order wins.

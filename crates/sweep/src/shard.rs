@@ -1,16 +1,21 @@
-//! `--shard K/N`: a deterministic partition of the runs by id.
+//! `--shard K/N`: a deterministic, balanced partition of the runs: round-robin over the run
+//! ids in sorted order.
 
 use std::fmt;
 use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::id::shard_key;
-
-/// Shard `index` of `count` (1-based, as in `--shard 2/8`). A run belongs to shard K/N
-/// when its id, read as a 64-bit hex number, is `K - 1` modulo N; the N shards are
-/// therefore disjoint and together hold every run, and which shard a run is in depends on
-/// its id alone (not on the order of the sweep file or on the other runs).
+/// Shard `index` of `count` (1-based, as in `--shard 2/8`).
+///
+/// Sort the ids of all the runs of the sweep; the run at place `r` (0-based) of that list
+/// belongs to shard `r mod N + 1`. The N shards are therefore disjoint, together hold every
+/// run, and hold `floor(M / N)` or `ceil(M / N)` of the M runs each. The assignment depends
+/// on the set of run ids only (what [`Sweep::fingerprint`](crate::Sweep::fingerprint) covers
+/// too), not on the order of the axes or of their values, and the same sweep gives the same
+/// shards on every machine. The ids being hashes, sorted order is unrelated to the grid, so a
+/// shard gets no systematic share of the costly runs (round-robin in expansion order would
+/// give each shard one value of the fastest axis when its length is N).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
 pub struct Shard {
@@ -50,9 +55,28 @@ impl Shard {
         self.count == 1
     }
 
-    /// Whether the run with this id belongs to this shard.
-    pub fn contains(&self, id: &str) -> bool {
-        shard_key(id) % u64::from(self.count) == u64::from(self.index - 1)
+    /// Whether the run at `rank` (its 0-based place among the sweep's ids sorted ascending)
+    /// belongs to this shard.
+    pub fn holds_rank(&self, rank: usize) -> bool {
+        rank % self.count as usize == (self.index - 1) as usize
+    }
+
+    /// The positions in `ids` of the runs of this shard, ascending. `ids` are the ids of every
+    /// run of the sweep, in any order, without repeats.
+    pub fn members(&self, ids: &[&str]) -> Vec<usize> {
+        if self.is_all() {
+            return (0..ids.len()).collect();
+        }
+        let mut by_id: Vec<usize> = (0..ids.len()).collect();
+        by_id.sort_unstable_by_key(|&i| ids[i]);
+        let mut mine: Vec<usize> = by_id
+            .into_iter()
+            .enumerate()
+            .filter(|&(rank, _)| self.holds_rank(rank))
+            .map(|(_, i)| i)
+            .collect();
+        mine.sort_unstable();
+        mine
     }
 }
 
@@ -115,40 +139,73 @@ mod tests {
     }
 
     #[test]
-    fn membership_is_the_id_modulo_n() {
-        // 0x...0a = 10: 10 mod 4 = 2, so shard 3/4.
-        let id = "000000000000000a";
-        let owners: Vec<u32> = (1..=4)
-            .filter(|&k| Shard::new(k, 4).unwrap().contains(id))
-            .collect();
-        assert_eq!(owners, vec![3]);
+    fn members_are_dealt_round_robin_in_sorted_id_order() {
+        // Sorted: a(0) b(1) c(2) d(3) e(4); ranks 0 and 3 go to 1/3, 1 and 4 to 2/3, 2 to 3/3.
+        let ids = ["d", "b", "e", "a", "c"];
+        let of = |k| Shard::new(k, 3).unwrap().members(&ids);
+        assert_eq!(of(1), vec![0, 3]); // d, a
+        assert_eq!(of(2), vec![1, 2]); // b, e
+        assert_eq!(of(3), vec![4]); // c
+        assert_eq!(Shard::ALL.members(&ids), vec![0, 1, 2, 3, 4]);
     }
 
-    #[test]
-    fn shards_of_a_thousand_ids_are_nearly_even() {
-        let ids: Vec<String> = (0..1000u32)
-            .map(|i| crate::id::sha256_hex(&i.to_string())[..16].to_owned())
-            .collect();
-        for k in 1..=4 {
-            let shard = Shard::new(k, 4).unwrap();
-            let n = ids.iter().filter(|id| shard.contains(id)).count();
-            // Binomial(1000, 1/4): 250 +- 13.7; allow 5 sd.
-            assert!((181..=319).contains(&n), "shard {k}/4 holds {n}");
-        }
+    /// Distinct ids, shaped like run ids (16 hex digits).
+    fn ids(keys: &std::collections::BTreeSet<u64>, shuffle: u64) -> Vec<String> {
+        let mut ids: Vec<String> = keys.iter().map(|k| format!("{k:016x}")).collect();
+        let n = ids.len().max(1) as u64;
+        ids.rotate_left((shuffle % n) as usize);
+        ids.reverse();
+        ids
     }
 
     proptest! {
         #[test]
-        fn every_id_lies_in_exactly_one_shard(keys in proptest::collection::vec(any::<u64>(), 1..200), n in 1u32..17) {
-            let ids: Vec<String> = keys.iter().map(|k| format!("{k:016x}")).collect();
-            let shards: Vec<Shard> = (1..=n).map(|k| Shard::new(k, n).unwrap()).collect();
-            let mut union = 0usize;
-            for id in &ids {
-                let owners = shards.iter().filter(|s| s.contains(id)).count();
-                prop_assert_eq!(owners, 1, "id {} lies in {} shards", id, owners);
-                union += owners;
+        fn shards_partition_the_runs_with_sizes_within_one(
+            keys in proptest::collection::btree_set(any::<u64>(), 0..300),
+            n in 1u32..40,
+            shuffle in any::<u64>(),
+        ) {
+            let ids = ids(&keys, shuffle);
+            let refs: Vec<&str> = ids.iter().map(String::as_str).collect();
+            let mut owner = vec![0u32; ids.len()];
+            let mut sizes = Vec::new();
+            for k in 1..=n {
+                let members = Shard::new(k, n).unwrap().members(&refs);
+                prop_assert!(members.windows(2).all(|w| w[0] < w[1]), "not ascending");
+                for &i in &members {
+                    prop_assert_eq!(owner[i], 0, "run {} is in shards {} and {}", i, owner[i], k);
+                    owner[i] = k;
+                }
+                sizes.push(members.len());
             }
-            prop_assert_eq!(union, ids.len());
+            prop_assert!(owner.iter().all(|&k| k > 0), "a run in no shard");
+            let (lo, hi) = (sizes.iter().min().unwrap(), sizes.iter().max().unwrap());
+            prop_assert!(hi - lo <= 1, "sizes {:?}", sizes);
+            prop_assert_eq!(sizes.iter().sum::<usize>(), ids.len());
+        }
+
+        #[test]
+        fn the_assignment_depends_on_the_set_of_ids_only(
+            keys in proptest::collection::btree_set(any::<u64>(), 1..200),
+            n in 1u32..17,
+            a in any::<u64>(),
+            b in any::<u64>(),
+        ) {
+            // The same ids in two orders, asked twice each: every id keeps its shard.
+            let shard_of = |ids: &[String]| {
+                let refs: Vec<&str> = ids.iter().map(String::as_str).collect();
+                let mut of = std::collections::BTreeMap::new();
+                for k in 1..=n {
+                    for i in Shard::new(k, n).unwrap().members(&refs) {
+                        of.insert(ids[i].clone(), k);
+                    }
+                }
+                of
+            };
+            let (x, y) = (ids(&keys, a), ids(&keys, b));
+            let first = shard_of(&x);
+            prop_assert_eq!(&first, &shard_of(&x));
+            prop_assert_eq!(&first, &shard_of(&y));
         }
     }
 }

@@ -102,9 +102,11 @@ impl Sweep {
         &self.runs
     }
 
-    /// The runs that belong to `shard`, in expansion order.
+    /// The runs that belong to `shard` (see [`Shard`]: round-robin over the sorted ids), in
+    /// expansion order.
     pub fn shard_runs(&self, shard: Shard) -> impl Iterator<Item = &RunSpec> {
-        self.runs.iter().filter(move |r| shard.contains(r.id()))
+        let ids: Vec<&str> = self.runs.iter().map(RunSpec::id).collect();
+        shard.members(&ids).into_iter().map(move |i| &self.runs[i])
     }
 
     /// SHA-256 of the base scenario and the set of run ids: two folders hold results of the

@@ -242,12 +242,33 @@ proptest! {
             ]),
             Some(json!({"count": reps})),
         ).unwrap();
+        // The same runs with the axes in the other order: the same ids, so the same shards.
+        let swapped = sweep(
+            json!([
+                {"path": "graph.generator.seed", "values": (0..nb).rev().collect::<Vec<_>>()},
+                {"path": "controller.k", "values": (0..na).map(|i| i as f64 + 0.5).collect::<Vec<_>>()}
+            ]),
+            Some(json!({"count": reps})),
+        ).unwrap();
         let mut seen: Vec<&str> = Vec::new();
+        let mut sizes = Vec::new();
         for k in 1..=n {
-            seen.extend(s.shard_runs(Shard::new(k, n).unwrap()).map(|r| r.id()));
+            let shard = Shard::new(k, n).unwrap();
+            let ids: Vec<&str> = s.shard_runs(shard).map(|r| r.id()).collect();
+            let mut again: Vec<&str> = swapped.shard_runs(shard).map(|r| r.id()).collect();
+            again.sort_unstable();
+            let mut sorted = ids.clone();
+            sorted.sort_unstable();
+            prop_assert_eq!(sorted, again, "shard {} differs when the axes are swapped", shard);
+            // In expansion order.
+            let place: Vec<usize> = ids.iter().map(|id| s.runs().iter().position(|r| r.id() == *id).unwrap()).collect();
+            prop_assert!(place.windows(2).all(|w| w[0] < w[1]));
+            sizes.push(ids.len());
+            seen.extend(ids);
         }
         let all: HashSet<&str> = s.runs().iter().map(|r| r.id()).collect();
         prop_assert_eq!(seen.len(), all.len());
         prop_assert_eq!(seen.into_iter().collect::<HashSet<_>>(), all);
+        prop_assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1, "sizes {:?}", sizes);
     }
 }

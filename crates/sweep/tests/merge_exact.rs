@@ -1,10 +1,13 @@
 //! Merge is lossless: merging one complete folder of a real sweep (the smoke sweep, run by the
 //! release binary with `--jobs 1` and kept in `tests/data/smoke`) writes its files back byte
-//! for byte, and any finite float survives a record's write and read exactly.
+//! for byte, and any finite float survives a record's write and read exactly. Its three
+//! shards (`--shard K/3`, in `shard-K`) hold the runs the shard rule gives them, 4 each, and
+//! merge into the whole sweep exactly, timing aside.
 //!
 //! The fixture was made with
-//! `synctrack sweep scenarios/sweeps/smoke.json --out crates/sweep/tests/data/smoke/whole --jobs 1`;
-//! it need not follow later changes of the simulator (merge does not run anything).
+//! `synctrack sweep scenarios/sweeps/smoke.json --out crates/sweep/tests/data/smoke/whole --jobs 1`,
+//! and the shards likewise with `--shard K/3`. They need not follow later changes of the
+//! simulator (merge runs nothing), only changes of the shard rule.
 
 use std::path::{Path, PathBuf};
 
@@ -114,5 +117,46 @@ fn read_results_gives_the_exact_floats_of_the_file() {
     assert!(
         max.contains(&109.19941448066673),
         "max_theta_norm values read back: {max:?}"
+    );
+}
+
+/// The lines of a results file with `timing` dropped, as written.
+fn lines_without_timing(dir: &Path) -> Vec<String> {
+    read_results(&dir.join(RESULTS_FILE))
+        .unwrap()
+        .iter()
+        .map(|r| r.without_timing().to_line())
+        .collect()
+}
+
+#[test]
+fn the_three_balanced_shards_merge_into_the_whole_sweep_exactly() {
+    // The shards of the smoke sweep, run by the release binary with --shard K/3 --jobs 1.
+    let shards: Vec<PathBuf> = (1..=3).map(|k| data(&format!("shard-{k}"))).collect();
+    let manifest = synctrack_sweep::Manifest::read(&shards[0])
+        .unwrap()
+        .unwrap();
+    let sweep = manifest.sweep.check(Path::new("."), "smoke").unwrap();
+    for (k, dir) in (1..=3).zip(&shards) {
+        let shard = synctrack_sweep::Shard::new(k, 3).unwrap();
+        let expected: Vec<&str> = sweep.shard_runs(shard).map(|r| r.id()).collect();
+        let found: Vec<String> = read_results(&dir.join(RESULTS_FILE))
+            .unwrap()
+            .into_iter()
+            .map(|r| r.run)
+            .collect();
+        assert_eq!(found, expected, "shard {shard}");
+        assert_eq!(found.len(), 4, "shard {shard}");
+    }
+    let out = tmp("shards");
+    let report = merge(&shards, Some(&out)).unwrap();
+    assert!(report.is_complete(), "{report:?}");
+    assert_eq!(
+        lines_without_timing(&out),
+        lines_without_timing(&data("whole"))
+    );
+    assert_eq!(
+        bytes(&out.join(MANIFEST_FILE)),
+        bytes(&data("whole").join(MANIFEST_FILE))
     );
 }

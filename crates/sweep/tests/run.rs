@@ -334,7 +334,8 @@ fn shards_merge_into_the_full_sweep_and_a_missing_shard_is_reported() {
         .unwrap();
         sizes.push(o.ran);
     }
-    assert_eq!(sizes.iter().sum::<usize>(), 20);
+    // 20 runs dealt round-robin over 3 shards.
+    assert_eq!(sizes, [7, 7, 6]);
 
     let merged = tmp("merge_out");
     let report = merge(&dirs, Some(&merged)).unwrap();
@@ -360,6 +361,37 @@ fn shards_merge_into_the_full_sweep_and_a_missing_shard_is_reported() {
     .unwrap();
     assert_eq!(report.duplicates.len(), sizes[0]);
     assert!(report.conflicting.is_empty());
+}
+
+#[test]
+fn resuming_a_shard_folder_that_holds_a_run_of_another_shard_is_refused() {
+    // What a shard folder of a version with another shard rule would look like.
+    let sweep = sweep_of(&KS, 2);
+    let (full, dir) = (tmp("foreign_full"), tmp("foreign_shard1"));
+    let all = options(&full, 1, Shard::ALL, false);
+    run_sweep(&sweep, &fake(), &all, &mut Silent).unwrap();
+    let first = options(&dir, 1, Shard::new(1, 2).unwrap(), false);
+    run_sweep(&sweep, &fake(), &first, &mut Silent).unwrap();
+    let second: Vec<&str> = sweep
+        .shard_runs(Shard::new(2, 2).unwrap())
+        .map(|r| r.id())
+        .collect();
+    let foreign = read_results(&full.join(RESULTS_FILE))
+        .unwrap()
+        .into_iter()
+        .find(|r| r.run == second[0])
+        .unwrap();
+    let mut text = std::fs::read_to_string(dir.join(RESULTS_FILE)).unwrap();
+    text.push_str(&foreign.to_line());
+    std::fs::write(dir.join(RESULTS_FILE), text).unwrap();
+    let resume = options(&dir, 1, Shard::new(1, 2).unwrap(), true);
+    match run_sweep(&sweep, &fake(), &resume, &mut Silent) {
+        Err(SweepError::Corrupt { line, reason, .. }) => {
+            assert_eq!(line, 6, "{reason}");
+            assert!(reason.contains("belongs to another shard"), "{reason}");
+        }
+        other => panic!("expected a corrupt-folder error, got {other:?}"),
+    }
 }
 
 #[test]

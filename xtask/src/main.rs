@@ -3,6 +3,7 @@
 
 mod bench;
 mod reproduce;
+mod slurm_check;
 mod studies;
 mod util;
 
@@ -67,6 +68,22 @@ enum Task {
         #[arg(long, default_value = "release", hide = true)]
         cli_profile: String,
     },
+    /// Run deploy/slurm/submit.sh on a real one-node Slurm (installed with apt-get if missing;
+    /// needs root) and check the merged results against a local `--jobs 1` sweep.
+    SlurmCheck {
+        /// Work folder: configuration, daemon logs and state, the sweep folders.
+        #[arg(long, default_value = "target/slurm-check")]
+        out: PathBuf,
+        /// Number of shards (array tasks).
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=64))]
+        shards: u32,
+        /// Limit of each wait, in seconds: a daemon coming up, the jobs finishing.
+        #[arg(long, default_value_t = 120, value_parser = clap::value_parser!(u64).range(1..=3600))]
+        wait_s: u64,
+        /// Cargo profile of the `synctrack` binary (CI passes `dev`, already built by the tests).
+        #[arg(long, default_value = "release")]
+        cli_profile: String,
+    },
 }
 
 fn main() -> Result<()> {
@@ -101,6 +118,17 @@ fn main() -> Result<()> {
             out,
             only,
             quick,
+            cli_profile,
+        }),
+        Task::SlurmCheck {
+            out,
+            shards,
+            wait_s,
+            cli_profile,
+        } => slurm_check::slurm_check(&slurm_check::Options {
+            out,
+            shards,
+            wait_s,
             cli_profile,
         }),
     }

@@ -3,7 +3,7 @@
 //! The `synctrack` command line as a library: check topologies against Theorem 1, run
 //! scenarios, run sweeps. The binary is [`main_with`] on the built-in plants and laws; a user
 //! crate that registers its own plant or law builds the same tool around its
-//! [`Registry`](synctrack_sim::scenario::Registry):
+//! `synctrack_sim::scenario::Registry`:
 //!
 //! ```no_run
 //! use synctrack_sim::scenario::Registry;

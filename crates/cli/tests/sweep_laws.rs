@@ -28,7 +28,12 @@ fn the_three_laws_run_as_one_sweep_and_rank_as_expected() {
     for s in [&sync, &no_nn, &full] {
         assert_eq!(s["status"], "ok");
     }
-    assert!(err(&no_nn) > 10.0 * err(&sync), "{} vs {}", err(&no_nn), err(&sync));
+    assert!(
+        err(&no_nn) > 10.0 * err(&sync),
+        "{} vs {}",
+        err(&no_nn),
+        err(&sync)
+    );
     assert!(err(&full) < err(&sync), "{} vs {}", err(&full), err(&sync));
     // The baseline without the NN keeps no weights; the others learn some.
     assert_eq!(no_nn["adaptation"]["max_theta_norm"], 0.0);

@@ -7,9 +7,12 @@
 //! ## Tour
 //! - [`ControlLaw`]: the per-agent contract. [`ControlLaw::control`] takes an
 //!   [`Observation`] (own `x`, `η`, and the reference `y_r, …, y_r^(ρ)`) and returns a
-//!   [`ControlOutput`] (`u`, `s`, `‖θ̂‖`, `φ̂` before adaptation); [`ControlLaw::adapt`] then
+//!   [`ControlOutput`] (`u`, `s`, whether `u` saturated); [`ControlLaw::adapt`] then
 //!   advances the adaptive state over the period. [`ControlLaw::reference_mode`] tells the
 //!   runner whether the reference is the neighbours' average or the leader ([`ReferenceMode`]).
+//!   A law publishes its own per-agent quantities by name ([`ControlLaw::diagnostic_names`],
+//!   [`ControlLaw::diagnostics`]): `theta_norm` (‖θ̂‖) and `phi_hat` (φ̂) for the paper's law,
+//!   read before the sample's adaptation; they become trace columns and summary maxima.
 //! - [`SyncLaw`]: the paper's law, generic over any [`synctrack_nn::Approximator`] shared in an
 //!   `Arc`. Its parameters [`SyncLawParams`] come from a scenario file and are validated
 //!   ([`SyncLawParams::validate`] → [`ValidSyncLawParams`]): Λ Hurwitz ([`is_hurwitz`], by

@@ -10,14 +10,21 @@
 //! The test checks the recursive bound b_k and the max bounds on every sample of a 200 s run
 //! (twenty leakage time constants 1/(γ2σ2) = 10 s) of the three-agent chain team, with an
 //! RBF basis, from a deliberately large initial θ̂ and φ̂, for both discretisations.
+//!
+//! The team runs in the workspace's runner, whose observers see each sample before its
+//! adaptation: the law's diagnostic ‖θ̂‖ at sample k + 1 is θ̂_(k+1), the state after the
+//! adaptation of sample k. A probe law around [`SyncLaw`] adds ‖ψ_k‖ to its diagnostics.
 
 mod common;
 
 use std::sync::Arc;
 
-use common::{Chain, Sinusoid, params, run_chain};
-use synctrack_control::{Discretisation, SyncLaw, SyncLawParams};
-use synctrack_nn::{Approximator, CentreLayout, RbfSpec};
+use common::{Sinusoid, chain, params, run_chain};
+use synctrack_control::{
+    ControlLaw, ControlOutput, Discretisation, Observation, SyncLaw, SyncLawParams,
+};
+use synctrack_nn::{Approximator, CentreLayout, RbfNetwork, RbfSpec};
+use synctrack_sim::observe::{Observer, Sample};
 
 const GAMMA2: f64 = 10.0;
 const SIGMA2: f64 = 0.01;
@@ -27,6 +34,77 @@ const DT: f64 = 1e-3;
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The paper's law, publishing ‖ψ‖ of the sample besides ‖θ̂‖ and φ̂.
+#[derive(Clone)]
+struct Probe(SyncLaw<RbfNetwork>);
+
+impl ControlLaw for Probe {
+    fn relative_degree(&self) -> usize {
+        self.0.relative_degree()
+    }
+    fn control(&mut self, obs: &Observation<'_>) -> ControlOutput {
+        self.0.control(obs)
+    }
+    fn adapt(&mut self, dt: f64) {
+        self.0.adapt(dt);
+    }
+    fn diagnostic_names(&self) -> Vec<String> {
+        vec!["theta_norm".into(), "phi_hat".into(), "psi_norm".into()]
+    }
+    fn diagnostics(&self, out: &mut [f64]) {
+        self.0.diagnostics(&mut out[..2]);
+        out[2] = norm(self.0.psi());
+    }
+}
+
+/// The bounds of the module docs, per agent, checked at every sample.
+struct Bounds {
+    /// Euler or exponential leakage factor a.
+    a2: f64,
+    l: usize,
+    theta0: f64,
+    b: [f64; 3],
+    max_target: [f64; 3],
+    max_phi_target: [f64; 3],
+    sup_s: [f64; 3],
+    worst_ratio: f64,
+    last_theta: [f64; 3],
+}
+
+impl Observer for Bounds {
+    fn observe(&mut self, smp: &Sample<'_>) {
+        for (i, a) in smp.agents().enumerate() {
+            let (th, phi, psi, s) = (a.diagnostics[0], a.diagnostics[1], a.diagnostics[2], a.s);
+            // θ̂ and φ̂ here are the states after the previous sample's adaptation: they obey
+            // the bounds accumulated up to that sample.
+            if smp.k > 0 {
+                let tol = 1.0 + 1e-12;
+                assert!(
+                    th <= self.b[i] * tol + 1e-12,
+                    "agent {} t {}: ‖θ̂‖ {th} > b {}",
+                    i + 1,
+                    smp.t,
+                    self.b[i]
+                );
+                assert!(th <= self.max_target[i] * tol);
+                let sup = (self.l as f64).sqrt() * self.sup_s[i] / SIGMA2;
+                assert!(th <= self.theta0.max(sup) * tol);
+                assert!(
+                    (0.0..=self.max_phi_target[i] * tol).contains(&phi),
+                    "φ̂ {phi}"
+                );
+                self.worst_ratio = self.worst_ratio.max(th / self.b[i]);
+            }
+            let target = psi * s.abs() / SIGMA2;
+            self.b[i] = (1.0 - self.a2) * self.b[i] + self.a2 * target;
+            self.max_target[i] = self.max_target[i].max(target);
+            self.max_phi_target[i] = self.max_phi_target[i].max(s * s / (2.0 * SIGMA1));
+            self.sup_s[i] = self.sup_s[i].max(s.abs());
+            self.last_theta[i] = th;
+        }
+    }
 }
 
 #[test]
@@ -53,20 +131,14 @@ fn adaptive_state_obeys_the_sigma_modification_bound_over_a_long_run() {
         assert!(DT < valid.euler_period_limit());
         let theta0 = vec![0.5; l];
         let phi0 = 3.0;
-        let mut laws: Vec<_> = (0..3)
+        let laws: Vec<_> = (0..3)
             .map(|_| {
                 let mut law = SyncLaw::new(&valid, Arc::clone(&nn), 0).unwrap();
                 law.set_weights(&theta0, phi0).unwrap();
-                law
+                Probe(law)
             })
             .collect();
-        let plants = vec![
-            Chain {
-                a: vec![2.0, 0.5],
-                g: 1.5
-            };
-            3
-        ];
+        let plants = vec![chain(&[2.0, 0.5], 1.5); 3];
         let leader = Sinusoid {
             c: 1.0,
             amp: 1.0,
@@ -77,42 +149,19 @@ fn adaptive_state_obeys_the_sigma_modification_bound_over_a_long_run() {
             Discretisation::Euler => DT * GAMMA2 * SIGMA2,
             Discretisation::Exponential => 1.0 - (-DT * GAMMA2 * SIGMA2).exp(),
         };
-        let mut b = [norm(&theta0); 3];
-        let mut max_target = [norm(&theta0); 3];
-        let mut max_phi_target = [phi0; 3];
-        let mut sup_s = [0.0f64; 3];
-        let mut worst_ratio = 0.0f64;
-        run_chain(&mut laws, &plants, &leader, &x0, DT, 200_000, |smp| {
-            for i in 0..3 {
-                let law = &smp.laws[i];
-                let s = smp.outs[i].s;
-                let target = norm(law.psi()) * s.abs() / SIGMA2;
-                b[i] = (1.0 - a2) * b[i] + a2 * target;
-                max_target[i] = max_target[i].max(target);
-                max_phi_target[i] = max_phi_target[i].max(s * s / (2.0 * SIGMA1));
-                sup_s[i] = sup_s[i].max(s.abs());
-                let th = norm(law.theta());
-                assert!(
-                    th <= b[i] * (1.0 + 1e-12) + 1e-12,
-                    "{disc:?} agent {} t {}: ‖θ̂‖ {th} > b {}",
-                    i + 1,
-                    smp.t,
-                    b[i]
-                );
-                assert!(th <= max_target[i] * (1.0 + 1e-12));
-                assert!(
-                    th <= (norm(&theta0)).max((l as f64).sqrt() * sup_s[i] / SIGMA2)
-                        * (1.0 + 1e-12)
-                );
-                let phi = law.phi_hat();
-                assert!(
-                    (0.0..=max_phi_target[i] * (1.0 + 1e-12)).contains(&phi),
-                    "{disc:?} φ̂ {phi}"
-                );
-                worst_ratio = worst_ratio.max(th / b[i]);
-            }
-        });
-        let finals: Vec<f64> = laws.iter().map(|l| norm(l.theta())).collect();
+        let mut o = Bounds {
+            a2,
+            l,
+            theta0: norm(&theta0),
+            b: [norm(&theta0); 3],
+            max_target: [norm(&theta0); 3],
+            max_phi_target: [phi0; 3],
+            sup_s: [0.0; 3],
+            worst_ratio: 0.0,
+            last_theta: [0.0; 3],
+        };
+        run_chain(laws, plants, &leader, &x0, DT, 200_000, &mut o);
+        let (sup_s, finals, b, worst_ratio) = (o.sup_s, o.last_theta, o.b, o.worst_ratio);
         println!(
             "{disc:?}: sup|s| {sup_s:?}, final ‖θ̂‖ {finals:?}, final b {b:?}, max ‖θ̂‖/b {worst_ratio:.3}"
         );

@@ -39,8 +39,9 @@ mod common;
 
 use std::sync::Arc;
 
-use common::{Chain, Identity, Sinusoid, params, run_chain};
+use common::{Identity, Sinusoid, chain, params, run_chain};
 use synctrack_control::{LawVariant, SyncLaw, SyncLawParams};
+use synctrack_sim::observe::{Observer, Sample};
 
 const A1: f64 = 2.0;
 const A2: f64 = 0.5;
@@ -58,6 +59,19 @@ struct Outcome {
     saturated: bool,
 }
 
+impl Observer for Outcome {
+    fn observe(&mut self, smp: &Sample<'_>) {
+        if smp.t < SETTLE {
+            return;
+        }
+        for (i, a) in smp.agents().enumerate() {
+            self.saturated |= a.saturated;
+            self.max_s[i] = self.max_s[i].max(a.s.abs());
+            self.max_err[i] = self.max_err[i].max((a.y - smp.y_d()).abs());
+        }
+    }
+}
+
 fn run(g: f64, variant: LawVariant) -> Outcome {
     let p = SyncLawParams {
         variant,
@@ -65,10 +79,10 @@ fn run(g: f64, variant: LawVariant) -> Outcome {
     };
     let valid = p.validate().unwrap();
     let nn = Arc::new(Identity(5));
-    let mut laws: Vec<_> = (0..3)
+    let laws: Vec<_> = (0..3)
         .map(|_| SyncLaw::new(&valid, Arc::clone(&nn), 0).unwrap())
         .collect();
-    let plants = vec![Chain { a: vec![A1, A2], g }; 3];
+    let plants = vec![chain(&[A1, A2], g); 3];
     let leader = Sinusoid {
         c: 1.0,
         amp: 1.0,
@@ -81,21 +95,13 @@ fn run(g: f64, variant: LawVariant) -> Outcome {
         saturated: false,
     };
     run_chain(
-        &mut laws,
-        &plants,
+        laws,
+        plants,
         &leader,
         &x0,
         DT,
         (HORIZON / DT) as usize,
-        |smp| {
-            for i in 0..3 {
-                if smp.t >= SETTLE {
-                    o.saturated |= smp.outs[i].saturated;
-                    o.max_s[i] = o.max_s[i].max(smp.outs[i].s.abs());
-                    o.max_err[i] = o.max_err[i].max(smp.errors[i]);
-                }
-            }
-        },
+        &mut o,
     );
     o
 }

@@ -94,10 +94,22 @@ impl QuadrotorParams {
             return Err(invalid("drag", format!("must be >= 0 (got {})", p.drag)));
         }
         let lo = finite("min_rotor_speed", p.min_rotor_speed)?;
-        if !(lo > 0.0 && lo < p.hover_speed && p.hover_speed < p.max_rotor_speed) {
+        if !(lo > 0.0 && lo < p.hover_speed) {
             return Err(invalid(
                 "min_rotor_speed",
-                "needs 0 < min_rotor_speed < hover_speed < max_rotor_speed",
+                format!(
+                    "needs 0 < min_rotor_speed < hover_speed = {}",
+                    p.hover_speed
+                ),
+            ));
+        }
+        if p.hover_speed >= p.max_rotor_speed {
+            return Err(invalid(
+                "hover_speed",
+                format!(
+                    "needs hover_speed < max_rotor_speed = {}",
+                    p.max_rotor_speed
+                ),
             ));
         }
         let sys = Quadrotor {

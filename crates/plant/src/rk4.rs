@@ -102,7 +102,7 @@ pub fn rk4_step<S: Rhs + ?Sized>(sys: &S, t: f64, h: f64, x: &mut [f64], w: &mut
 }
 
 /// `substeps` RK4 steps covering `[t0, t0 + dt]`, in place.
-#[inline]
+#[inline(always)]
 pub fn rk4_advance<S: Rhs + ?Sized>(
     sys: &S,
     t0: f64,

@@ -8,7 +8,9 @@
 //!   scale), [`control_figure`] (Fig. 3: u_i with the saturation limits dashed),
 //!   [`weights_figure`] (Fig. 4: ‖θ̂_i‖, and φ̂_i), [`internal_figure`] (Fig. 5: η_i). Each
 //!   takes a `&Trace`, [`FigureOptions`] and the two output paths. [`write_paper_figures`]
-//!   writes all four under the names in `interfaces.md` (`fig2_altitude.png`, ...).
+//!   writes them under the names in `docs/interfaces.md` (`fig2_altitude.png`, ...); Fig. 4
+//!   draws whatever diagnostics the law names, and Figs. 4 and 5 are left out when the law has
+//!   no diagnostics or the plant no internal state.
 //! - [`FigureOptions`] sets the size (default 1200×800 px), the text size (default 20 px), the
 //!   axis labels with units ([`Labels`], helicopter units by default) and what happens with
 //!   large teams: beyond [`FigureOptions::max_legend_agents`] the lines get thin and the legend
@@ -21,7 +23,7 @@
 //!   (max_i |y_i − y_d| of several runs on one log axis).
 //! - Legends and colours follow the follower ids of [`Trace::agent_ids`] (see [`agent_id`]),
 //!   so a trace that records a subset of a team is labelled correctly.
-//! - [`read_trace_csv`] loads a `trace.csv` with the columns of `interfaces.md` in any order
+//! - [`read_trace_csv`] loads a `trace.csv` (the contract of [`synctrack_sim::trace`]) in any order
 //!   (the followers are the ids present in the header).
 //! - Every error is a [`ReportError`] that names the file concerned.
 //!
@@ -77,4 +79,4 @@ pub use options::{FigureOptions, Labels};
 pub use plot::{LinePlot, PALETTE, Panel, Rgb, Scale, Series, SeriesStyle, agent_colour};
 pub use render::line_figure;
 pub use synctrack_sim::{AgentSeries, Trace};
-pub use trace_csv::{AGENT_COLUMNS, read_trace_csv};
+pub use trace_csv::read_trace_csv;

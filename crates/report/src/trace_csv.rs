@@ -6,10 +6,6 @@ use std::path::Path;
 use synctrack_sim::Trace;
 use synctrack_sim::trace::{TraceCsvError, read_csv};
 
-/// The per-follower column stems of the paper's law on the X-Cell 50, in file order (other
-/// laws and plants have other diagnostics and η columns: [`Trace::agent_columns`]).
-pub const AGENT_COLUMNS: [&str; 6] = ["y", "u", "s", "theta_norm", "phi_hat", "eta"];
-
 /// Reads `path` into a [`Trace`] ([`synctrack_sim::trace::read_csv`]). The file has no
 /// saturation limit, so `u_limit` is `None`; set it from the scenario before drawing Fig. 3
 /// if wanted.

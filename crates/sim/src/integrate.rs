@@ -90,7 +90,7 @@ pub fn dopri5_advance<S: Rhs + ?Sized>(
 
 impl Integrator {
     /// Advance `x` over `[t0, t0 + dt]` with this method.
-    #[inline]
+    #[inline(always)]
     pub fn advance<S: Rhs + ?Sized>(
         &self,
         sys: &S,

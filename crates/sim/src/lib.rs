@@ -15,7 +15,7 @@
 //!   and the paper's all-pole filter [`reference::FilterReference`].
 //! - [`comm`]: the communication model — CSR neighbour lists ([`comm::Topology`]), per-link
 //!   delays, seeded packet loss with hold-last-value, switching schedules.
-//! - [`integrate`]: hand-written RK4 with substeps (the hot path) and adaptive
+//! - [`integrate`]: the workspace's RK4 with substeps (`synctrack_plant::rk4`, the hot path) and adaptive
 //!   Dormand–Prince 5(4) from `differential-equations`.
 //! - [`noise`]: counter-based random numbers, pure functions of (seed, agent, sample), so
 //!   results do not depend on the thread count.

@@ -194,108 +194,29 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
         dist: D,
         cfg: RunConfig,
     ) -> Result<Self, SimError> {
-        let followers = team.plants.len();
-        let bad = |m: String| Err(SimError::Setup(m));
-        if followers == 0 {
-            return bad("no followers".into());
-        }
-        if team.laws.len() != followers
-            || team.initial_states.len() != followers
-            || comm.followers() != followers
-        {
-            return bad(format!(
-                "{} plants, {} laws, {} initial states, {} followers in the graph",
-                followers,
-                team.laws.len(),
-                team.initial_states.len(),
-                comm.followers()
-            ));
-        }
-        let (n, rho, ne) = (
-            team.plants[0].state_dim(),
-            team.plants[0].relative_degree(),
-            team.plants[0].internal_dim(),
-        );
-        for (i, p) in team.plants.iter().enumerate() {
-            if (p.state_dim(), p.relative_degree(), p.internal_dim()) != (n, rho, ne) {
-                return bad(format!("plant {} has other dimensions than plant 1", i + 1));
-            }
-            if team.initial_states[i].len() != n {
-                return bad(format!(
-                    "initial state {} has {} entries, not {n}",
-                    i + 1,
-                    team.initial_states[i].len()
-                ));
-            }
-            if team.laws[i].relative_degree() != rho {
-                return bad(format!(
-                    "law {} is for relative degree {}, plant has {rho}",
-                    i + 1,
-                    team.laws[i].relative_degree()
-                ));
-            }
-            if let Some(d) = team.laws[i].internal_dim()
-                && d != ne
-            {
-                return bad(format!(
-                    "law {} expects an internal state of dimension {d}, the plant has {ne}",
-                    i + 1
-                ));
-            }
-        }
+        let (followers, n, rho, ne) = check_team(&team, &comm)?;
         let (source, diagnostic_names) = law_contract(&team.laws)?;
         let nd = diagnostic_names.len();
-        if reference.order() != rho || reference.state_dim() != reference_state.len() {
-            return bad("reference order or state length does not match".into());
-        }
-        if let Some(noise) = &cfg.noise
-            && noise.std.len() != rho
-        {
-            return bad("measurement noise needs one standard deviation per derivative".into());
-        }
-        if cfg.sample_period.is_nan() || cfg.sample_period <= 0.0 || cfg.chunk_size == 0 {
-            return bad("sample period and chunk size must be positive".into());
-        }
+        check_config(&cfg, reference.as_ref(), &reference_state, rho)?;
         let chunk = if followers < cfg.parallel_min_agents {
             followers
         } else {
             cfg.chunk_size
         };
         let rl = rho + 1;
-        let mut blocks = Vec::new();
-        let mut outs = Vec::new();
-        let mut laws = team.laws.into_iter();
-        for start in (0..followers).step_by(chunk) {
-            let len = chunk.min(followers - start);
-            let mut x = Vec::with_capacity(len * n);
-            team.initial_states[start..start + len]
-                .iter()
-                .for_each(|s| x.extend_from_slice(s));
-            let held = comm
-                .phases()
-                .iter()
-                .map(|p| {
-                    let o = p.topology.offsets();
-                    vec![0.0; (o[start + len] - o[start]) * rl]
-                })
-                .collect();
-            blocks.push(Block {
-                start,
-                len,
-                laws: laws.by_ref().take(len).collect(),
-                x,
-                held,
-                scratch: Scratch::new(n),
-                yr: vec![0.0; rl],
-                failure: None,
-            });
-            outs.push(BlockOutputs::new(start, len, ne, nd));
-        }
+        let plants = team.plants;
+        let (blocks, outs) = build_blocks(
+            team.laws,
+            &team.initial_states,
+            &comm,
+            chunk,
+            (n, rl, ne, nd),
+        );
         let depth = comm.max_delay() as usize + 2;
         let ring = vec![0.0; depth * (followers + 1) * rl];
         let ref_scratch = Scratch::new(reference_state.len());
         Ok(Self {
-            plants: team.plants,
+            plants,
             blocks,
             outs,
             chunk,
@@ -637,6 +558,116 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
             b.failure = Some((gi, reason));
         }
     }
+}
+
+/// Sizes agree: `(followers, n, ρ, dim η)` of a team whose plants, laws, initial states and
+/// graph fit together.
+fn check_team<P: Plant, L: ControlLaw>(
+    team: &Team<P, L>,
+    comm: &CommModel,
+) -> Result<(usize, usize, usize, usize), SimError> {
+    let followers = team.plants.len();
+    let bad = |m: String| Err(SimError::Setup(m));
+    if followers == 0 {
+        return bad("no followers".into());
+    }
+    if team.laws.len() != followers
+        || team.initial_states.len() != followers
+        || comm.followers() != followers
+    {
+        return bad(format!(
+            "{} plants, {} laws, {} initial states, {} followers in the graph",
+            followers,
+            team.laws.len(),
+            team.initial_states.len(),
+            comm.followers()
+        ));
+    }
+    let p0 = &team.plants[0];
+    let (n, rho, ne) = (p0.state_dim(), p0.relative_degree(), p0.internal_dim());
+    for (i, (p, l)) in team.plants.iter().zip(&team.laws).enumerate() {
+        let id = i + 1;
+        if (p.state_dim(), p.relative_degree(), p.internal_dim()) != (n, rho, ne) {
+            return bad(format!("plant {id} has other dimensions than plant 1"));
+        }
+        let len = team.initial_states[i].len();
+        if len != n {
+            return bad(format!("initial state {id} has {len} entries, not {n}"));
+        }
+        if l.relative_degree() != rho {
+            return bad(format!(
+                "law {id} is for relative degree {}, plant has {rho}",
+                l.relative_degree()
+            ));
+        }
+        if let Some(d) = l.internal_dim()
+            && d != ne
+        {
+            return bad(format!(
+                "law {id} expects an internal state of dimension {d}, the plant has {ne}"
+            ));
+        }
+    }
+    Ok((followers, n, rho, ne))
+}
+
+/// The reference fits the plants' relative degree, the noise has one deviation per
+/// derivative, the period and block size are positive.
+fn check_config(
+    cfg: &RunConfig,
+    reference: &dyn Reference,
+    reference_state: &[f64],
+    rho: usize,
+) -> Result<(), SimError> {
+    let bad = |m: &str| Err(SimError::Setup(m.into()));
+    if reference.order() != rho || reference.state_dim() != reference_state.len() {
+        return bad("reference order or state length does not match");
+    }
+    if cfg.noise.as_ref().is_some_and(|n| n.std.len() != rho) {
+        return bad("measurement noise needs one standard deviation per derivative");
+    }
+    if cfg.sample_period.is_nan() || cfg.sample_period <= 0.0 || cfg.chunk_size == 0 {
+        return bad("sample period and chunk size must be positive");
+    }
+    Ok(())
+}
+
+/// Contiguous blocks of `chunk` agents with their state, laws, hold buffers and outputs;
+/// `dims = (n, ρ + 1, dim η, number of diagnostics)`.
+fn build_blocks<L>(
+    laws: Vec<L>,
+    initial_states: &[Vec<f64>],
+    comm: &CommModel,
+    chunk: usize,
+    (n, rl, ne, nd): (usize, usize, usize, usize),
+) -> (Vec<Block<L>>, Vec<BlockOutputs>) {
+    let followers = initial_states.len();
+    let (mut blocks, mut outs) = (Vec::new(), Vec::new());
+    let mut laws = laws.into_iter();
+    for start in (0..followers).step_by(chunk) {
+        let len = chunk.min(followers - start);
+        let x = initial_states[start..start + len].concat();
+        let held = comm
+            .phases()
+            .iter()
+            .map(|p| {
+                let o = p.topology.offsets();
+                vec![0.0; (o[start + len] - o[start]) * rl]
+            })
+            .collect();
+        blocks.push(Block {
+            start,
+            len,
+            laws: laws.by_ref().take(len).collect(),
+            x,
+            held,
+            scratch: Scratch::new(n),
+            yr: vec![0.0; rl],
+            failure: None,
+        });
+        outs.push(BlockOutputs::new(start, len, ne, nd));
+    }
+    (blocks, outs)
 }
 
 /// The reference every law asks for and the diagnostics they publish; an error when two laws

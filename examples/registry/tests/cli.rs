@@ -236,8 +236,11 @@ fn schema_lists_the_user_plant_and_law() {
     let o = my_synctrack(&["schema".as_ref()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let schema: Value = serde_json::from_slice(&o.stdout).unwrap();
+    // One plant matches (`model` is required: oneOf); a controller may match several laws
+    // (`law` defaults to `sync`, which its aliases and baselines share: anyOf).
     let choice = |def: &str, key: &str, name: &str| -> Value {
-        let choices = schema["$defs"][def]["oneOf"].as_array().unwrap();
+        let of = if def == "PlantSpec" { "oneOf" } else { "anyOf" };
+        let choices = schema["$defs"][def][of].as_array().unwrap();
         let c = choices
             .iter()
             .find(|c| c["properties"][key]["const"] == name);

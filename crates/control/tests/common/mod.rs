@@ -1,52 +1,22 @@
 //! Test fixtures with known answers: chain-of-integrators plants, a sinusoidal leader, a
-//! linear basis that represents the paper's f̄ exactly, and a chain-graph team runner.
+//! linear basis that represents the paper's f̄ exactly, and a chain-graph team run through the
+//! workspace's runner (`synctrack-sim`).
 #![allow(dead_code)]
 
-use synctrack_control::{
-    ControlLaw, ControlOutput, Observation, ReferenceMode, SyncLaw, SyncLawParams,
-};
+use synctrack_control::{ControlLaw, SyncLawParams};
 use synctrack_nn::Approximator;
-use synctrack_plant::rk4::{Rhs, Scratch, rk4_advance};
+use synctrack_plant::ChainOfIntegrators;
+use synctrack_sim::comm::CommModel;
+use synctrack_sim::integrate::Integrator;
+use synctrack_sim::observe::Observer;
+use synctrack_sim::reference::Reference;
+use synctrack_sim::{NoDisturbance, RunConfig, Runner, Team};
+use synctrack_testkit::chain_topology;
 
-/// `y^(ρ) = −Σ_j a_j y^(j) + g u` (x = (y, …, y^(ρ−1))): a chain of integrators with linear
-/// drift, ρ = `a.len()`, no internal dynamics.
-#[derive(Debug, Clone)]
-pub struct Chain {
-    pub a: Vec<f64>,
-    pub g: f64,
-}
-
-impl Chain {
-    pub fn rho(&self) -> usize {
-        self.a.len()
-    }
-    /// f(x) = −Σ a_j x_j.
-    pub fn drift(&self, x: &[f64]) -> f64 {
-        -self.a.iter().zip(x).map(|(a, x)| a * x).sum::<f64>()
-    }
-    /// y^(ρ) with input u.
-    pub fn top(&self, x: &[f64], u: f64) -> f64 {
-        self.drift(x) + self.g * u
-    }
-    /// Classical RK4 over `dt` with `sub` substeps, u held (the workspace's one RK4).
-    pub fn step(&self, x: &mut [f64], u: f64, dt: f64, sub: u32) {
-        let held = HeldChain { chain: self, u };
-        rk4_advance(&held, 0.0, dt, sub, x, &mut Scratch::new(x.len()));
-    }
-}
-
-/// The chain with its input held, as the RK4's right-hand side.
-struct HeldChain<'a> {
-    chain: &'a Chain,
-    u: f64,
-}
-
-impl Rhs for HeldChain<'_> {
-    fn eval(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
-        let r = self.chain.rho();
-        dx[..r - 1].copy_from_slice(&x[1..]);
-        dx[r - 1] = self.chain.top(x, self.u);
-    }
+/// `y^(ρ) = −Σ_j a_j y^(j) + g u` (x = (y, …, y^(ρ−1))): the plant crate's chain of
+/// integrators with linear drift, ρ = `a.len()`, no internal dynamics.
+pub fn chain(a: &[f64], g: f64) -> ChainOfIntegrators {
+    ChainOfIntegrators::affine(0.0, a.iter().map(|v| -v).collect(), g).unwrap()
 }
 
 /// y_d = c + amp sin(ω t), with all derivatives in closed form.
@@ -55,6 +25,20 @@ pub struct Sinusoid {
     pub c: f64,
     pub amp: f64,
     pub omega: f64,
+}
+
+/// The sinusoid as the runner's leader, with its derivatives in closed form (no state).
+impl Reference for Sinusoid {
+    fn order(&self) -> usize {
+        2
+    }
+    fn state_dim(&self) -> usize {
+        0
+    }
+    fn rhs(&self, _t: f64, _z: &[f64], _dz: &mut [f64]) {}
+    fn output(&self, t: f64, _z: &[f64], out: &mut [f64]) {
+        self.derivatives(t, out);
+    }
 }
 
 impl Sinusoid {
@@ -112,69 +96,35 @@ pub fn params(
     }
 }
 
-/// What the team runner reports after each sample (after adaptation).
-pub struct Sample<'a, A: Approximator + ?Sized> {
-    pub step: usize,
-    pub t: f64,
-    /// Outputs of the sample (before adaptation).
-    pub outs: &'a [ControlOutput],
-    /// |y_i − y_d| at the sample.
-    pub errors: &'a [f64],
-    /// The laws after adaptation (ψ of the sample still available).
-    pub laws: &'a [SyncLaw<A>],
-}
-
-/// Run agents 1..=N on the chain graph 0 → 1 → … → N (a_(i,i−1) = 1): agent i's reference is
-/// agent i − 1's output derivatives, the top one from the input it applied over the last
-/// period (u(t_−1) = 0), as in the paper scenario; agent 1 hears the leader.
-pub fn run_chain<A: Approximator + ?Sized>(
-    laws: &mut [SyncLaw<A>],
-    plants: &[Chain],
+/// Run `laws` on `plants` from `x0` on the chain graph 0 → 1 → … → N (a_(i,i−1) = 1), led by
+/// `leader`, for `steps` samples of `dt` (RK4, two substeps): the workspace's runner, so agent
+/// i's reference is agent i − 1's broadcast, the top derivative from the input it held over
+/// the last period, as in the paper scenario. `observer` sees every sample.
+pub fn run_chain<L: ControlLaw>(
+    laws: Vec<L>,
+    plants: Vec<ChainOfIntegrators>,
     leader: &Sinusoid,
     x0: &[Vec<f64>],
     dt: f64,
     steps: usize,
-    mut visit: impl FnMut(Sample<'_, A>),
+    observer: &mut dyn Observer,
 ) {
     let n = laws.len();
-    let rho = plants[0].rho();
-    let mut x: Vec<Vec<f64>> = x0.to_vec();
-    let mut u_prev = vec![0.0; n];
-    let mut outs = vec![ControlOutput::default(); n];
-    let mut errors = vec![0.0; n];
-    let mut leader_r = vec![0.0; rho + 1];
-    let mut reference = vec![0.0; rho + 1];
-    for step in 0..steps {
-        let t = step as f64 * dt;
-        leader.derivatives(t, &mut leader_r);
-        for i in 0..n {
-            if i == 0 || laws[i].reference_mode() == ReferenceMode::Leader {
-                reference.copy_from_slice(&leader_r);
-            } else {
-                reference[..rho].copy_from_slice(&x[i - 1]);
-                reference[rho] = plants[i - 1].top(&x[i - 1], u_prev[i - 1]);
-            }
-            outs[i] = laws[i].control(&Observation {
-                t,
-                x: &x[i],
-                eta: &[],
-                reference: &reference,
-            });
-            errors[i] = (x[i][0] - leader_r[0]).abs();
-        }
-        for law in laws.iter_mut() {
-            law.adapt(dt);
-        }
-        visit(Sample {
-            step,
-            t,
-            outs: &outs,
-            errors: &errors,
-            laws,
-        });
-        for i in 0..n {
-            plants[i].step(&mut x[i], outs[i].u, dt, 2);
-            u_prev[i] = outs[i].u;
-        }
-    }
+    let team = Team {
+        plants,
+        laws,
+        initial_states: x0.to_vec(),
+    };
+    let mut cfg = RunConfig::new(dt, steps as u64 - 1);
+    cfg.integrator = Integrator::Rk4 { substeps: 2 };
+    let runner = Runner::new(
+        team,
+        Box::new(*leader),
+        vec![],
+        CommModel::ideal(chain_topology(n)),
+        NoDisturbance,
+        cfg,
+    )
+    .unwrap();
+    runner.run(&mut [observer]).unwrap();
 }

@@ -291,10 +291,22 @@ pub(crate) fn parse_section<T: DeserializeOwned>(
     value: &Value,
     prefix: &str,
 ) -> Result<T, InvalidField> {
-    let value = if value.is_null() {
-        Value::Object(Map::new())
-    } else {
-        value.clone()
+    let value = match value {
+        Value::Null => Value::Object(Map::new()),
+        Value::Object(_) => value.clone(),
+        other => {
+            // serde would fill a struct from an array by position; a section is an object.
+            let kind = match other {
+                Value::Array(_) => "an array",
+                Value::String(_) => "a string",
+                Value::Number(_) => "a number",
+                _ => "a boolean",
+            };
+            return Err(InvalidField::new(
+                prefix,
+                format!("invalid type: {kind}, expected an object"),
+            ));
+        }
     };
     serde_path_to_error::deserialize(value).map_err(|e| {
         let inner = e.path().to_string();

@@ -183,9 +183,13 @@ fn theorem1(
         let summary = TopologySummary::of(p, *from_t, g);
         if !summary.spanning_tree {
             let until = schedule.get(p + 1).map_or(horizon, |x| x.2);
-            let span = format!("[{from_t}, {until}) s");
+            let span = if *from_t < until {
+                format!("on [{from_t}, {until}) s")
+            } else {
+                format!("from {from_t} s (after the horizon {horizon} s)")
+            };
             let msg = format!(
-                "Theorem 1's hypothesis fails on {span}: followers {:?} are not reachable from the leader",
+                "Theorem 1's hypothesis fails {span}: followers {:?} are not reachable from the leader",
                 summary.unreachable
             );
             if on == OnViolation::Error {
@@ -196,8 +200,8 @@ fn theorem1(
                 return bad(
                     path.as_str(),
                     format!(
-                        "follower {i} has no neighbour on {span}, so it has no reference (not \
-                         even with on_theorem1_violation = \"warn\")"
+                        "follower {i} has no neighbour {span}, so it has no reference (not even \
+                         with on_theorem1_violation = \"warn\")"
                     ),
                 );
             }
@@ -220,6 +224,24 @@ fn communication(c: &CommunicationSpec, schedule: &[Scheduled], seed: u64) -> Ch
         .collect();
     for (i, ld) in c.link_delays.iter().enumerate() {
         let path = format!("communication.link_delays[{i}]");
+        if let Some(j) = c.link_delays[..i]
+            .iter()
+            .position(|e| (e.from, e.to) == (ld.from, ld.to))
+        {
+            return bad(
+                path,
+                format!(
+                    "the link {} -> {} already has a delay (entry {j})",
+                    ld.from, ld.to
+                ),
+            );
+        }
+        if ld.samples > MAX_DELAY {
+            return bad(
+                format!("{path}.samples"),
+                format!("{} samples is more than the limit {MAX_DELAY}", ld.samples),
+            );
+        }
         // Set the delay in every phase that has the link (no short-circuit).
         let mut found = false;
         if (1..=followers).contains(&ld.to) {
@@ -355,14 +377,18 @@ fn reference(r: &ReferenceSpec, rho: usize) -> Check<(FilterReference, Vec<f64>)
             ),
         );
     }
-    let filter = FilterReference::new(&r.denominator, r.gain, r.h_ref).map_err(|reason| {
-        let path = if reason.starts_with("the gain") {
-            "reference"
-        } else {
-            "reference.denominator"
-        };
-        InvalidField::new(path, reason)
-    })?;
+    finite("reference.gain", r.gain)?;
+    let h = &r.h_ref;
+    for (name, v) in [
+        ("offset", h.offset),
+        ("amplitude", h.amplitude),
+        ("frequency", h.frequency),
+        ("phase", h.phase),
+    ] {
+        finite(&format!("reference.h_ref.{name}"), v)?;
+    }
+    let filter = FilterReference::new(&r.denominator, r.gain, r.h_ref)
+        .map_err(|reason| InvalidField::new("reference.denominator", reason))?;
     if r.initial_state.len() != rho || r.initial_state.iter().any(|v| !v.is_finite()) {
         return bad(
             "reference.initial_state",

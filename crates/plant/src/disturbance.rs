@@ -3,6 +3,12 @@
 //! [`DisturbanceSpec`] is the serde form (a tagged enum, validated); [`DisturbanceSpec::for_agent`]
 //! builds an agent's [`Disturbance`], a closed-form function of t that can be evaluated at
 //! any time (RK4 stage times included), deterministic for a given seed and agent.
+//!
+//! Band-limited noise without its own `seed` follows the scenario's: the simulator resolves
+//! it with [`DisturbanceSpec::with_default_seed`] before building. An unresolved spec used
+//! directly draws from seed 0. Its ChaCha12 key is `(seed, noise domain, agent id)`, distinct
+//! from the parameter-uncertainty domain, so the two streams are independent even when both
+//! follow one scenario seed.
 
 use std::f64::consts::TAU;
 
@@ -54,9 +60,10 @@ pub enum DisturbanceSpec {
         /// Number of sinusoids, 1..=4096 (default 32).
         #[serde(default = "default_components")]
         components: usize,
-        /// Base seed; each agent's noise is drawn from it and the agent id.
+        /// Base seed; each agent's noise is drawn from it and the agent id. Absent or null: the
+        /// scenario `seed`, so that a sweep over `seed` draws new disturbances.
         #[serde(default)]
-        seed: u64,
+        seed: Option<u64>,
     },
 }
 
@@ -101,8 +108,28 @@ impl DisturbanceSpec {
         }
     }
 
+    /// This spec with band-limited noise's seed resolved: its own `seed` if it has one, else
+    /// `default` (a scenario passes its top-level `seed`). The other kinds are unchanged.
+    pub fn with_default_seed(&self, default: u64) -> Self {
+        match self {
+            Self::BandLimitedNoise {
+                amplitude,
+                cutoff_hz,
+                components,
+                seed,
+            } => Self::BandLimitedNoise {
+                amplitude: *amplitude,
+                cutoff_hz: *cutoff_hz,
+                components: *components,
+                seed: Some(seed.unwrap_or(default)),
+            },
+            other => other.clone(),
+        }
+    }
+
     /// Validate and build the disturbance of `agent` (noise differs per agent; the other
-    /// kinds are the same for every agent).
+    /// kinds are the same for every agent). Noise with no seed (not resolved by
+    /// [`DisturbanceSpec::with_default_seed`]) draws from seed 0.
     pub fn for_agent(&self, agent: usize) -> Result<Disturbance, PlantError> {
         self.validate()?;
         let (offset, terms) = match *self {
@@ -126,7 +153,7 @@ impl DisturbanceSpec {
                 components,
                 seed,
             } => {
-                let mut rng = agent_rng(seed, DOMAIN_NOISE, agent as u64);
+                let mut rng = agent_rng(seed.unwrap_or(0), DOMAIN_NOISE, agent as u64);
                 let m = components as f64;
                 let terms = (0..components)
                     .map(|k| {

@@ -4,6 +4,14 @@
 //! ChaCha12 stream seeded by `(seed, agent id)`: the same spec gives every agent the same
 //! factors on every platform and run, and different agents different ones.
 //!
+//! A spec without its own `seed` follows the scenario's: the simulator resolves it with
+//! [`UncertaintySpec::with_default_seed`] before any plant builder sees the section. An
+//! unresolved spec used directly draws from seed 0.
+//!
+//! The key is `(seed, domain, agent id)`, and parameter perturbations and band-limited
+//! disturbance noise have distinct domains, so when both follow one scenario seed their
+//! streams are still independent.
+//!
 //! For the X-Cell 50 ([`XCell50::perturbed`]) the perturbed constants are `a0 … a14` and
 //! `K1`, each with its own δ (16 draws, in that order). The rotor-speed target and the
 //! envelope are not perturbed. The throttle term `a_th`, the hover pitch and the trim input
@@ -41,9 +49,10 @@ pub(crate) fn agent_rng(seed: u64, domain: u64, agent: u64) -> ChaCha12Rng {
 pub struct UncertaintySpec {
     /// Largest relative perturbation, in `[0, 1)` (0.1 means ±10 %).
     pub bound: f64,
-    /// Base seed; each agent's stream is derived from it and the agent id.
+    /// Base seed; each agent's stream is derived from it and the agent id. Absent or null: the
+    /// scenario `seed`, so that a sweep over `seed` draws new airframes.
     #[serde(default)]
-    pub seed: u64,
+    pub seed: Option<u64>,
 }
 
 impl UncertaintySpec {
@@ -58,10 +67,26 @@ impl UncertaintySpec {
         Ok(())
     }
 
-    /// The `K` factors `1 + δ_i` of `agent`, in draw order.
+    /// This spec with its seed resolved: its own `seed` if it has one, else `default` (a
+    /// scenario passes its top-level `seed`).
+    pub fn with_default_seed(&self, default: u64) -> Self {
+        Self {
+            bound: self.bound,
+            seed: Some(self.seed.unwrap_or(default)),
+        }
+    }
+
+    /// The seed the draws use: `seed`, or 0 when nothing resolved it (see
+    /// [`UncertaintySpec::with_default_seed`]).
+    pub fn effective_seed(&self) -> u64 {
+        self.seed.unwrap_or(0)
+    }
+
+    /// The `K` factors `1 + δ_i` of `agent`, in draw order, from
+    /// [`UncertaintySpec::effective_seed`].
     pub fn factors<const K: usize>(&self, agent: usize) -> Result<[f64; K], PlantError> {
         self.validate()?;
-        let mut rng = agent_rng(self.seed, DOMAIN_PARAMS, agent as u64);
+        let mut rng = agent_rng(self.effective_seed(), DOMAIN_PARAMS, agent as u64);
         let b = self.bound;
         Ok(std::array::from_fn(|_| 1.0 + rng.random_range(-b..=b)))
     }
@@ -95,7 +120,7 @@ mod tests {
     fn factors_stay_within_the_bound_and_fill_it() {
         let spec = UncertaintySpec {
             bound: 0.1,
-            seed: 7,
+            seed: Some(7),
         };
         let mut lo: f64 = 1.0;
         let mut hi: f64 = 1.0;
@@ -114,7 +139,7 @@ mod tests {
     fn same_seed_and_agent_give_the_same_factors_and_agents_differ() {
         let spec = UncertaintySpec {
             bound: 0.2,
-            seed: 42,
+            seed: Some(42),
         };
         assert_eq!(
             spec.factors::<16>(3).unwrap(),
@@ -126,11 +151,40 @@ mod tests {
         );
         let other = UncertaintySpec {
             bound: 0.2,
-            seed: 43,
+            seed: Some(43),
         };
         assert_ne!(
             spec.factors::<16>(3).unwrap(),
             other.factors::<16>(3).unwrap()
+        );
+    }
+
+    #[test]
+    fn an_absent_seed_takes_the_default_and_an_own_seed_is_kept() {
+        let absent: UncertaintySpec = serde_json::from_str(r#"{"bound": 0.1}"#).unwrap();
+        assert_eq!(absent.seed, None);
+        assert_eq!(absent.with_default_seed(9).seed, Some(9));
+        assert_eq!(
+            absent.with_default_seed(9).factors::<16>(2).unwrap(),
+            UncertaintySpec {
+                bound: 0.1,
+                seed: Some(9),
+            }
+            .factors::<16>(2)
+            .unwrap()
+        );
+        assert_ne!(
+            absent.with_default_seed(9).factors::<16>(2).unwrap(),
+            absent.with_default_seed(10).factors::<16>(2).unwrap()
+        );
+        let own: UncertaintySpec = serde_json::from_str(r#"{"bound": 0.1, "seed": 4}"#).unwrap();
+        assert_eq!(own.with_default_seed(9), own);
+        // Unresolved, the draws use seed 0 (the plant crate's behaviour before scenarios
+        // resolved the default).
+        assert_eq!(absent.effective_seed(), 0);
+        assert_eq!(
+            absent.factors::<16>(2).unwrap(),
+            absent.with_default_seed(0).factors::<16>(2).unwrap()
         );
     }
 
@@ -141,7 +195,7 @@ mod tests {
             .perturbed(
                 &UncertaintySpec {
                     bound: 0.0,
-                    seed: 1,
+                    seed: Some(1),
                 },
                 5,
             )
@@ -153,7 +207,7 @@ mod tests {
     fn bound_of_one_or_more_is_rejected_by_name() {
         let err = UncertaintySpec {
             bound: 1.0,
-            seed: 0,
+            seed: Some(0),
         }
         .validate()
         .unwrap_err();

@@ -8,7 +8,7 @@ fn noise(amplitude: f64, cutoff_hz: f64, components: usize, seed: u64) -> Distur
         amplitude,
         cutoff_hz,
         components,
-        seed,
+        seed: Some(seed),
     }
 }
 
@@ -111,11 +111,49 @@ fn noise_is_deterministic_by_seed_and_differs_between_agents_and_seeds() {
 }
 
 #[test]
+fn an_absent_noise_seed_takes_the_default_and_an_own_seed_is_kept() {
+    let absent: DisturbanceSpec =
+        serde_json::from_str(r#"{"kind": "band_limited_noise", "amplitude": 2, "cutoff_hz": 4}"#)
+            .unwrap();
+    assert_eq!(absent.with_default_seed(5), noise(2.0, 4.0, 32, 5));
+    let own = noise(2.0, 4.0, 32, 3);
+    assert_eq!(own.with_default_seed(5), own);
+    let ts: Vec<f64> = (0..100).map(|k| 0.37 * k as f64).collect();
+    let values = |spec: &DisturbanceSpec| -> Vec<f64> {
+        let d = spec.for_agent(1).unwrap();
+        ts.iter().map(|&t| d.value(t)).collect()
+    };
+    assert_ne!(
+        values(&absent.with_default_seed(5)),
+        values(&absent.with_default_seed(6)),
+        "the default seed reaches the draws"
+    );
+    // Unresolved, the draws use seed 0.
+    assert_eq!(values(&absent), values(&noise(2.0, 4.0, 32, 0)));
+    // The other kinds have no seed and are unchanged.
+    let sine = DisturbanceSpec::Sinusoid {
+        amplitude: 1.0,
+        frequency_hz: 2.0,
+        phase: 0.0,
+    };
+    assert_eq!(sine.with_default_seed(5), sine);
+}
+
+#[test]
 fn serde_uses_a_kind_tag_and_rejects_unknown_fields() {
     let spec: DisturbanceSpec =
         serde_json::from_str(r#"{"kind": "band_limited_noise", "amplitude": 2, "cutoff_hz": 4}"#)
             .unwrap();
-    assert_eq!(spec, noise(2.0, 4.0, 32, 0));
+    // No seed written: none stored (a scenario fills in its own `seed`).
+    assert_eq!(
+        spec,
+        DisturbanceSpec::BandLimitedNoise {
+            amplitude: 2.0,
+            cutoff_hz: 4.0,
+            components: 32,
+            seed: None,
+        }
+    );
     let spec: DisturbanceSpec = serde_json::from_str(r#"{"kind": "zero"}"#).unwrap();
     assert_eq!(spec, DisturbanceSpec::Zero);
     let err = serde_json::from_str::<DisturbanceSpec>(

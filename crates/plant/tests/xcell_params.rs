@@ -88,7 +88,7 @@ fn perturbed_agents_differ_stay_within_the_bound_and_hover_at_the_target_speed()
     let nominal = XCell50::nominal().unwrap();
     let spec = UncertaintySpec {
         bound: 0.1,
-        seed: 11,
+        seed: Some(11),
     };
     let agents: Vec<XCell50> = (1..=6)
         .map(|i| nominal.perturbed(&spec, i).unwrap())

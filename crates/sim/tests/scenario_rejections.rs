@@ -619,7 +619,7 @@ rows! {
         );
     uncertainty_bound_nan =>
         rejects_spec(
-            |s| s.uncertainty = Some(UncertaintySpec { bound: f64::NAN, seed: 0 }),
+            |s| s.uncertainty = Some(UncertaintySpec { bound: f64::NAN, seed: None }),
             "uncertainty.bound",
             "(got NaN)",
         );

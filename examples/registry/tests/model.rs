@@ -92,7 +92,7 @@ fn the_plant_builder_checks_and_perturbs() {
 
     let u = UncertaintySpec {
         bound: 0.2,
-        seed: 3,
+        seed: Some(3),
     };
     let fleet = nominal.plants(&plant_ctx(Some(&u))).unwrap();
     assert_eq!(
@@ -113,7 +113,7 @@ fn the_plant_builder_checks_and_perturbs() {
     assert_ne!(fleet[0], fleet[1], "each follower has its own airframe");
     let bad = UncertaintySpec {
         bound: 1.5,
-        seed: 0,
+        seed: None,
     };
     let err = nominal.plants(&plant_ctx(Some(&bad))).unwrap_err();
     assert!(err.reason.contains("bound"), "{}", err.reason);

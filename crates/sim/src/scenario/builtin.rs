@@ -86,6 +86,8 @@ fn xcell50(v: &Value, ctx: &PlantContext<'_>) -> Result<Arc<dyn PlantTeam>, Inva
     Ok(plant_team(plants))
 }
 
+/// One perturbed airframe per follower. `u` comes from the [`PlantContext`], its seed already
+/// resolved (the section's own, else the scenario seed).
 fn perturbed(
     nominal: &XCell50,
     u: &UncertaintySpec,

@@ -66,7 +66,8 @@ pub struct PlantContext<'a> {
     /// The scenario seed.
     pub seed: u64,
     /// The scenario's `uncertainty` section, if any (a plant that cannot be perturbed
-    /// should reject it).
+    /// should reject it). Its `seed` is already resolved: the section's own seed, else the
+    /// scenario seed, so [`UncertaintySpec::factors`] draws the stream the file asks for.
     pub uncertainty: Option<&'a UncertaintySpec>,
 }
 

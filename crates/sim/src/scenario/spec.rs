@@ -26,7 +26,10 @@ pub struct ScenarioSpec {
     pub horizon: f64,
     /// Sample period T of the controllers (s), > 0.
     pub sample_period: f64,
-    /// Default seed of every seeded part that does not give its own (noise, packet loss).
+    /// Default seed of every seeded part that does not give its own: measurement noise,
+    /// packet loss, `plant.initial_spread`, `uncertainty` and band-limited disturbance noise.
+    /// Each part draws from its own stream of it. Graph generators and `uniform` NN centres
+    /// need their own seed.
     #[serde(default)]
     pub seed: u64,
     /// The communication graph (node 0 is the leader): the graph file format

@@ -46,15 +46,21 @@ pub(super) fn validate(spec: ScenarioSpec, origin: &str, registry: &Registry) ->
     let comm = communication(&spec.communication, &schedule, spec.seed)?;
     let graph = schedule[0].3.clone();
     let followers = graph.followers();
+    // Every seeded part without its own seed follows the scenario seed; the uncertainty and
+    // the disturbance are resolved here, before any builder sees them.
+    let uncertainty = spec
+        .uncertainty
+        .as_ref()
+        .map(|u| u.with_default_seed(spec.seed));
     let ctx = PlantContext {
         followers,
         seed: spec.seed,
-        uncertainty: spec.uncertainty.as_ref(),
+        uncertainty: uncertainty.as_ref(),
     };
     let plants = registry.build_plants(&spec.plant.model, &spec.plant.params, &ctx)?;
     let rho = plants.relative_degree();
     let initial_states = initial_states(&spec, plants.as_ref())?;
-    let disturbances = disturbances(&spec.disturbance, followers)?;
+    let disturbances = disturbances(&spec.disturbance.with_default_seed(spec.seed), followers)?;
     let reference = reference(&spec.reference, rho)?;
     let law_ctx = LawContext {
         followers,

@@ -62,10 +62,12 @@ impl RunResult {
     fn diverged(&self) -> bool {
         self.exit_code != 0
     }
-    /// Ran to the end but does not track: inputs on their limits most of the time, or an
-    /// error more than ten times the paper run's.
+    /// Ran to the end but does not track: the summary says `lost_tracking` (inputs on their
+    /// limits in more than 10 % of the samples after `metrics.after`), inputs on their limits
+    /// most of the time, or an error more than ten times the paper run's.
     fn lost_tracking(&self, paper: &RunResult) -> bool {
-        self.num("control.saturated_fraction") > 0.5
+        self.summary["status"] == "lost_tracking"
+            || self.num("control.saturated_fraction") > 0.5
             || self.num("tracking.max_abs_error") > 10.0 * paper.num("tracking.max_abs_error")
     }
 }

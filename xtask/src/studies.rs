@@ -250,9 +250,11 @@ impl Record {
         }
     }
 
-    /// Completed, error below [`TRACK_BAND`], no saturation after `metrics.after`.
+    /// Completed with the summary's status `ok` (not `lost_tracking`), error below
+    /// [`TRACK_BAND`], no saturation after `metrics.after`.
     pub fn tracks(&self) -> bool {
-        self.diverged_at().is_none()
+        self.summary["status"] == "ok"
+            && self.diverged_at().is_none()
             && self.max_error() < TRACK_BAND
             && self.saturated_after() == 0.0
     }

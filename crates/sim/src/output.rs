@@ -79,6 +79,24 @@ impl From<&Divergence> for RunError {
     }
 }
 
+/// A completed run whose inputs sat on their limits in more than this fraction of the
+/// (sample, follower) pairs after `metrics.after` has lost tracking: the loop is no longer the
+/// one the law was designed for (a sample rate too slow for the gains, see `docs/studies.md`).
+/// The paper scenario has 0; its 850 Hz and 500 Hz variants, which no longer track, have 0.16
+/// and 0.83.
+pub const LOST_TRACKING_SATURATION: f64 = 0.1;
+
+/// `summary.status`: see [`Summary::status`].
+fn status(error: Option<&Divergence>, metrics: &Metrics) -> &'static str {
+    if error.is_some() {
+        "diverged"
+    } else if metrics.control.saturated_fraction_after > LOST_TRACKING_SATURATION {
+        "lost_tracking"
+    } else {
+        "ok"
+    }
+}
+
 /// `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
@@ -86,7 +104,9 @@ pub struct Summary {
     pub scenario: String,
     /// Scenario seed.
     pub seed: u64,
-    /// `"ok"` or `"diverged"`.
+    /// How the run ended: `"diverged"` (it stopped early, see `error`), `"lost_tracking"` (it
+    /// ran to the end inside the envelope, but more than [`LOST_TRACKING_SATURATION`] of the
+    /// input samples after `metrics.after` sat on their limits), or `"ok"`.
     pub status: String,
     /// Set when the run diverged.
     pub error: Option<RunError>,
@@ -130,7 +150,7 @@ impl Summary {
         Self {
             scenario: scenario.to_owned(),
             seed,
-            status: if error.is_some() { "diverged" } else { "ok" }.to_owned(),
+            status: status(error, &metrics).to_owned(),
             error: error.map(RunError::from),
             followers,
             t_final,

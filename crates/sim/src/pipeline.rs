@@ -56,7 +56,7 @@ use crate::integrate::Integrator;
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::noise::MeasurementNoise;
 use crate::observe::{Observer, TraceRecorder};
-use crate::output::{Performance, Summary, TopologySummary};
+use crate::output::{LOST_TRACKING_SATURATION, Performance, Summary, TopologySummary};
 use crate::reference::{FilterReference, Reference};
 use crate::runner::{InputDisturbance, NoDisturbance, RunConfig, RunStats, Runner, Stopped, Team};
 use crate::trace::Trace;
@@ -373,9 +373,8 @@ pub struct RunOutcome {
 }
 
 /// Fraction of saturated input samples after `metrics.after` above which a completed run
-/// carries a warning. The paper scenario has 0; its 850 Hz variant, which no longer tracks,
-/// has 0.16.
-pub const SATURATION_WARNING: f64 = 0.1;
+/// carries a warning and the status `"lost_tracking"` ([`LOST_TRACKING_SATURATION`]).
+pub const SATURATION_WARNING: f64 = LOST_TRACKING_SATURATION;
 
 impl RunOutcome {
     /// The summary.json contents.

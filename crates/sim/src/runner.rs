@@ -110,6 +110,8 @@ struct Block<L> {
     held: Vec<Vec<f64>>,
     scratch: Scratch,
     yr: Vec<f64>,
+    /// The state of the agent being stepped, as it was at t_k (to explain a failure).
+    prev: Vec<f64>,
     failure: Option<(usize, String)>,
 }
 
@@ -525,6 +527,9 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
         }
         b.laws[j].adapt(ctx.cfg.sample_period);
         let x = &mut b.x[j * n..(j + 1) * n];
+        // Kept so that a blow-up inside the step can be explained (`staged_violation`):
+        // about 30 instructions per agent-step (callgrind, docs/performance.md).
+        b.prev.copy_from_slice(x);
         let plant = &ctx.plants[gi];
         let sys = Driven {
             plant,
@@ -555,9 +560,68 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
         if b.failure.is_none()
             && let Some(reason) = check(plant, x, wrow)
         {
+            // A state that is no longer finite names no cause; the stage that left the
+            // envelope first does.
+            let blown_up = x.iter().chain(wrow.iter()).any(|v| !v.is_finite());
+            let reason = match ctx.cfg.integrator {
+                Integrator::Rk4 { substeps } if blown_up => {
+                    let dt = ctx.cfg.sample_period;
+                    staged_violation(&sys, &b.prev, ctx.t, dt, substeps).unwrap_or(reason)
+                }
+                _ => reason,
+            };
             b.failure = Some((gi, reason));
         }
     }
+}
+
+/// Why the RK4 step from `x0` at `t0` failed, when the cause lies inside the step: the first
+/// stage state (the argument of a right-hand-side evaluation) that is outside the plant's
+/// envelope. A step whose stages leave the envelope usually ends in overflow or NaN, which
+/// names no cause; this names the state that left first. `None` when every stage state is
+/// inside (the end state alone is out). Cold path: runs only on a failure, and allocates.
+fn staged_violation<P: Plant, D: InputDisturbance>(
+    sys: &Driven<'_, P, D>,
+    x0: &[f64],
+    t0: f64,
+    dt: f64,
+    substeps: u32,
+) -> Option<String> {
+    let n = x0.len();
+    let h = dt / f64::from(substeps);
+    let (mut x, mut k, mut acc, mut stage) = (x0.to_vec(), vec![0.0; n], vec![0.0; n], x0.to_vec());
+    for j in 0..substeps {
+        let t = t0 + f64::from(j) * h;
+        acc.iter_mut().for_each(|a| *a = 0.0);
+        for (s, (c, w)) in [(0.0, 1.0), (0.5, 2.0), (0.5, 2.0), (1.0, 1.0)]
+            .into_iter()
+            .enumerate()
+        {
+            if s == 0 {
+                stage.copy_from_slice(&x);
+            } else {
+                for m in 0..n {
+                    stage[m] = x[m] + c * h * k[m];
+                }
+            }
+            if let Some(v) = sys.plant.envelope_violation(&stage) {
+                return Some(format!(
+                    "{v} (inside the integration step from t = {t0} s: RK4 stage {} of substep {}, at t = {} s)",
+                    s + 1,
+                    j + 1,
+                    t + c * h
+                ));
+            }
+            sys.eval(t + c * h, &stage, &mut k);
+            for m in 0..n {
+                acc[m] += w * k[m];
+            }
+        }
+        for m in 0..n {
+            x[m] += h / 6.0 * acc[m];
+        }
+    }
+    None
 }
 
 /// Sizes agree: `(followers, n, ρ, dim η)` of a team whose plants, laws, initial states and
@@ -663,6 +727,7 @@ fn build_blocks<L>(
             held,
             scratch: Scratch::new(n),
             yr: vec![0.0; rl],
+            prev: vec![0.0; n],
             failure: None,
         });
         outs.push(BlockOutputs::new(start, len, ne, nd));

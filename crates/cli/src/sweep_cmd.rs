@@ -123,6 +123,10 @@ fn run_cmd(args: SweepRunArgs, registry: &Registry) -> Result<(), Failure> {
             0 => String::new(),
             n => format!(" ({n} failed; their errors are recorded)"),
         };
+        let failed = match progress.lost_tracking {
+            0 => failed,
+            n => format!("{failed} ({n} completed but lost tracking: summary.status)"),
+        };
         eprintln!(
             "sweep: {} runs{part} of {}: {} done now{failed}, {} done before; results in {}",
             plan.in_shard,
@@ -205,6 +209,8 @@ fn merge_cmd(args: MergeArgs) -> Result<(), Failure> {
 /// The progress bar: runs done, rate, ETA; hidden when stderr is not a terminal.
 struct Progress {
     bar: ProgressBar,
+    /// Completed runs whose summary says `lost_tracking`.
+    lost_tracking: usize,
 }
 
 impl Progress {
@@ -222,7 +228,10 @@ impl Progress {
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar());
         bar.set_style(style);
-        Progress { bar }
+        Progress {
+            bar,
+            lost_tracking: 0,
+        }
     }
 }
 
@@ -236,6 +245,10 @@ impl Observer for Progress {
         self.bar.inc(1);
         if record.error.is_some() {
             self.bar.set_message("(some runs failed)");
+        }
+        let status = record.summary.as_ref().map(|s| &s["status"]);
+        if status.is_some_and(|s| s == "lost_tracking") {
+            self.lost_tracking += 1;
         }
     }
 }

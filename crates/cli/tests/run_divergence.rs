@@ -74,10 +74,11 @@ fn leaving_the_envelope_stops_at_the_first_crossing_and_keeps_the_rows() {
     assert_eq!(names.len(), 2, "{names:?}");
 }
 
-/// A run that stays inside the envelope but sits on its input limits is not stopped, but
-/// says it has probably lost tracking: in summary.json's `warnings` and on stderr. The
-/// warning's percentage is the summary's own `saturated_fraction_after`, and the 1 kHz
-/// paper run (no saturation after its transient) has no such warning.
+/// A run that stays inside the envelope but sits on its input limits is not stopped (exit 0),
+/// but says it has lost tracking: `status: "lost_tracking"` in summary.json, and a warning in
+/// its `warnings` and on stderr. The warning's percentage is the summary's own
+/// `saturated_fraction_after`, and the 1 kHz paper run (no saturation after its transient)
+/// is `ok` with no such warning.
 #[test]
 fn heavy_saturation_after_the_transient_is_a_warning_not_a_divergence() {
     let mut v = scenario("paper.json");
@@ -89,7 +90,7 @@ fn heavy_saturation_after_the_transient_is_a_warning_not_a_divergence() {
     let o = run(&file, &out, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let summary = read_summary(&out);
-    assert_eq!(summary["status"], json!("ok"));
+    assert_eq!(summary["status"], json!("lost_tracking"));
     let frac = summary["control"]["saturated_fraction_after"]
         .as_f64()
         .unwrap();
@@ -108,4 +109,5 @@ fn heavy_saturation_after_the_transient_is_a_warning_not_a_divergence() {
     let out = fresh("paper-3s");
     assert_eq!(run(&file, &out, &[]).status.code(), Some(0));
     assert_eq!(read_summary(&out)["warnings"], json!([]));
+    assert_eq!(read_summary(&out)["status"], json!("ok"));
 }

@@ -25,9 +25,12 @@ fn the_three_laws_run_as_one_sweep_and_rank_as_expected() {
     };
     let err = |s: &serde_json::Value| s["tracking"]["max_abs_error"].as_f64().unwrap();
     let (sync, no_nn, full) = (by_law("sync"), by_law("no_nn"), by_law("full_information"));
-    for s in [&sync, &no_nn, &full] {
+    for s in [&sync, &full] {
         assert_eq!(s["status"], "ok");
     }
+    // Without the NN term the inputs sit on their limits after the transient: the run
+    // completes inside the envelope but has lost tracking.
+    assert_eq!(no_nn["status"], "lost_tracking");
     assert!(
         err(&no_nn) > 10.0 * err(&sync),
         "{} vs {}",

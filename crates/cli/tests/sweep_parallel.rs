@@ -48,7 +48,20 @@ fn runs_are_the_listed_grid_and_diverged_runs_are_results() {
             assert_eq!(r["summary"]["status"], "diverged");
         } else {
             assert!(r.get("error").is_none(), "{r}");
-            assert_eq!(r["summary"]["status"], "ok");
+            // Completed: `ok`, or `lost_tracking` exactly when more than 10 % of the inputs
+            // after metrics.after sat on their limits (the 5 ms hold).
+            let sat = r["summary"]["control"]["saturated_fraction_after"]
+                .as_f64()
+                .unwrap();
+            let expected = if sat > 0.1 { "lost_tracking" } else { "ok" };
+            assert_eq!(r["summary"]["status"], expected, "{}", r["params"]);
+            if period == 0.001 {
+                assert_eq!(
+                    r["summary"]["status"], "ok",
+                    "1 kHz tracks: {}",
+                    r["params"]
+                );
+            }
             assert_eq!(r["summary"]["t_final"], json!(2.0));
         }
         assert!(r["summary"].get("performance").is_none());

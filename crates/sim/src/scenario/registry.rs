@@ -271,6 +271,15 @@ struct Entry<B: ?Sized> {
     alias_of: Option<String>,
 }
 
+fn entry<B: ?Sized>(description: &str, schema: Value, build: Arc<B>) -> Arc<Entry<B>> {
+    Arc::new(Entry {
+        description: description.to_owned(),
+        schema,
+        build,
+        alias_of: None,
+    })
+}
+
 /// Named plants and laws. Cheap to clone (builders are shared).
 #[derive(Clone, Default)]
 pub struct Registry {
@@ -402,13 +411,8 @@ impl Registry {
         schema: Value,
         build: Arc<PlantBuild>,
     ) -> &mut Self {
-        let e = Entry {
-            description: description.to_owned(),
-            schema,
-            build,
-            alias_of: None,
-        };
-        self.plants.insert(name.to_owned(), Arc::new(e));
+        self.plants
+            .insert(name.to_owned(), entry(description, schema, build));
         self
     }
 
@@ -419,13 +423,8 @@ impl Registry {
         schema: Value,
         build: Arc<LawBuild>,
     ) -> &mut Self {
-        let e = Entry {
-            description: description.to_owned(),
-            schema,
-            build,
-            alias_of: None,
-        };
-        self.laws.insert(name.to_owned(), Arc::new(e));
+        self.laws
+            .insert(name.to_owned(), entry(description, schema, build));
         self
     }
 

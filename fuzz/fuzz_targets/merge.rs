@@ -15,7 +15,8 @@ const SMOKE_MANIFEST: &str = include_str!("../../crates/sweep/tests/data/smoke/w
 fn dirs() -> &'static (PathBuf, PathBuf) {
     static DIRS: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
     DIRS.get_or_init(|| {
-        let root = std::env::temp_dir().join(format!("synctrack-fuzz-merge-{}", std::process::id()));
+        let root =
+            std::env::temp_dir().join(format!("synctrack-fuzz-merge-{}", std::process::id()));
         let input = root.join("in");
         let out = root.join("out");
         std::fs::create_dir_all(&input).unwrap();

@@ -56,7 +56,11 @@ fn scenario_error(origin: &str, field: InvalidField) -> SimError {
 }
 
 fn path_error<E: std::fmt::Display>(origin: &str, e: serde_path_to_error::Error<E>) -> SimError {
-    let path = e.path().to_string();
+    let mut path = e.path().to_string();
+    if path.is_empty() {
+        // an empty key at the top level (`{"": 1}`) prints as no path at all; name the root
+        path = ".".into();
+    }
     let reason = e.into_inner().to_string();
     scenario_error(origin, InvalidField::new(path, reason))
 }

@@ -4,9 +4,10 @@
 //! whole document is arbitrary. Every rejection must be a `SimError::Scenario` naming a path.
 
 use proptest::prelude::*;
-use serde_json::{Map, Value, json};
+use serde_json::Value;
 use synctrack_sim::SimError;
 use synctrack_sim::scenario::Scenario;
+use synctrack_testkit::json::{apply, arbitrary_value, mutation, too_big};
 
 const PAPER: &str = include_str!("../../../scenarios/paper.json");
 
@@ -49,152 +50,6 @@ const KEYS: &[&str] = &[
     "x",
 ];
 
-fn leaf() -> impl Strategy<Value = Value> {
-    prop_oneof![
-        Just(Value::Null),
-        any::<bool>().prop_map(Value::from),
-        (-3i64..20).prop_map(Value::from),
-        prop_oneof![
-            Just(0u64),
-            Just(u64::MAX),
-            Just(1 << 30),
-            Just((1 << 24) + 1),
-            Just(100_001)
-        ]
-        .prop_map(Value::from),
-        Just(json!(i64::MIN)),
-        prop_oneof![
-            Just(0.0),
-            Just(-0.0),
-            Just(1e-300),
-            Just(1e300),
-            Just(-1.0),
-            Just(0.5),
-            Just(f64::MAX),
-            -1e3f64..1e3,
-        ]
-        .prop_map(Value::from),
-        prop::sample::select(KEYS).prop_map(Value::from),
-        ".{0,8}".prop_map(Value::from),
-    ]
-}
-
-fn arbitrary_value() -> impl Strategy<Value = Value> {
-    leaf().prop_recursive(4, 48, 6, |inner| {
-        prop_oneof![
-            prop::collection::vec(inner.clone(), 0..6).prop_map(Value::Array),
-            prop::collection::vec(
-                (
-                    prop_oneof![prop::sample::select(KEYS).prop_map(String::from), ".{0,6}"],
-                    inner
-                ),
-                0..6
-            )
-            .prop_map(|kv| Value::Object(kv.into_iter().collect::<Map<_, _>>())),
-        ]
-    })
-}
-
-/// Every path (as a list of steps) of a value, the root included.
-fn paths(v: &Value, here: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
-    out.push(here.clone());
-    match v {
-        Value::Object(m) => {
-            for (k, child) in m {
-                here.push(Step::Key(k.clone()));
-                paths(child, here, out);
-                here.pop();
-            }
-        }
-        Value::Array(a) => {
-            for (i, child) in a.iter().enumerate() {
-                here.push(Step::Index(i));
-                paths(child, here, out);
-                here.pop();
-            }
-        }
-        _ => {}
-    }
-}
-
-#[derive(Clone, Debug)]
-enum Step {
-    Key(String),
-    Index(usize),
-}
-
-fn at<'a>(v: &'a mut Value, path: &[Step]) -> &'a mut Value {
-    path.iter().fold(v, |v, s| match s {
-        Step::Key(k) => &mut v[k.as_str()],
-        Step::Index(i) => &mut v[*i],
-    })
-}
-
-#[derive(Clone, Debug)]
-enum Mutation {
-    /// Replace the field at path number `n` (mod the number of paths).
-    Replace(usize, Value),
-    /// Add `key: value` to the object at path number `n`, if it is an object.
-    Insert(usize, String, Value),
-    /// Remove the field at path number `n`.
-    Remove(usize),
-}
-
-fn mutation() -> impl Strategy<Value = Mutation> {
-    prop_oneof![
-        4 => (any::<usize>(), arbitrary_value()).prop_map(|(n, v)| Mutation::Replace(n, v)),
-        2 => (any::<usize>(), prop::sample::select(KEYS), arbitrary_value())
-            .prop_map(|(n, k, v)| Mutation::Insert(n, k.to_owned(), v)),
-        1 => any::<usize>().prop_map(Mutation::Remove),
-    ]
-}
-
-fn apply(doc: &mut Value, m: &Mutation) {
-    let mut all = Vec::new();
-    paths(doc, &mut Vec::new(), &mut all);
-    match m {
-        Mutation::Replace(n, v) => *at(doc, &all[n % all.len()]) = v.clone(),
-        Mutation::Insert(n, k, v) => {
-            if let Value::Object(map) = at(doc, &all[n % all.len()]) {
-                map.insert(k.clone(), v.clone());
-            }
-        }
-        Mutation::Remove(n) => {
-            let path = &all[n % all.len()];
-            if let Some((last, parent)) = path.split_last() {
-                match (at(doc, parent), last) {
-                    (Value::Object(map), Step::Key(k)) => {
-                        map.remove(k);
-                    }
-                    (Value::Array(a), Step::Index(i)) => {
-                        a.remove(*i);
-                    }
-                    _ => {}
-                }
-            }
-        }
-    }
-}
-
-/// Teams above 10 000 followers or generators asked for more than 10^5 edges are skipped:
-/// validation allocates per follower, and `MAX_FOLLOWERS` (2^24) legitimately costs
-/// gigabytes (docs/fuzzing.md).
-fn too_big(v: &Value) -> bool {
-    match v {
-        Value::Object(m) => {
-            let n = m.get("followers").and_then(Value::as_f64).unwrap_or(0.0);
-            let e = m.get("extra_edges").and_then(Value::as_f64).unwrap_or(0.0);
-            let d = m
-                .get("mean_in_degree")
-                .and_then(Value::as_f64)
-                .unwrap_or(0.0);
-            n > 10_000.0 || e > 1e5 || d * n.max(1.0) > 1e5 || m.values().any(too_big)
-        }
-        Value::Array(a) => a.iter().any(too_big),
-        _ => false,
-    }
-}
-
 fn check(doc: Value) {
     if too_big(&doc) {
         return;
@@ -221,7 +76,7 @@ proptest! {
 
     #[test]
     fn paper_scenario_with_arbitrary_fields_never_panics(
-        mutations in prop::collection::vec(mutation(), 1..4)
+        mutations in prop::collection::vec(mutation(KEYS), 1..4)
     ) {
         let mut doc: Value = serde_json::from_str(PAPER).unwrap();
         for m in &mutations {
@@ -231,7 +86,7 @@ proptest! {
     }
 
     #[test]
-    fn arbitrary_documents_never_panic(doc in arbitrary_value()) {
+    fn arbitrary_documents_never_panic(doc in arbitrary_value(KEYS)) {
         check(doc);
     }
 }

@@ -8,10 +8,11 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use proptest::prelude::*;
-use serde_json::{Map, Value, json};
+use serde_json::Value;
 use synctrack_sweep::{
     Base, MANIFEST_FILE, RESULTS_FILE, SweepError, SweepSpec, merge, read_results,
 };
+use synctrack_testkit::json::{apply, arbitrary_value, mutation};
 
 const MANIFEST: &str = include_str!("data/smoke/whole/sweep.json");
 const RESULTS: &str = include_str!("data/smoke/whole/results.jsonl");
@@ -49,133 +50,6 @@ const KEYS: &[&str] = &[
 fn smoke_sweep() -> Value {
     let manifest: Value = serde_json::from_str(MANIFEST).unwrap();
     manifest["sweep"].clone()
-}
-
-fn leaf() -> impl Strategy<Value = Value> {
-    prop_oneof![
-        Just(Value::Null),
-        any::<bool>().prop_map(Value::from),
-        (-3i64..20).prop_map(Value::from),
-        prop_oneof![
-            Just(0u64),
-            Just(u64::MAX),
-            Just(1 << 30),
-            Just((1 << 24) + 1),
-            Just(100_001)
-        ]
-        .prop_map(Value::from),
-        Just(json!(i64::MIN)),
-        prop_oneof![
-            Just(0.0),
-            Just(-0.0),
-            Just(1e-300),
-            Just(1e300),
-            Just(-1.0),
-            Just(0.5),
-            Just(f64::MAX),
-            -1e3f64..1e3,
-        ]
-        .prop_map(Value::from),
-        prop::sample::select(KEYS).prop_map(Value::from),
-        ".{0,8}".prop_map(Value::from),
-    ]
-}
-
-fn arbitrary_value() -> impl Strategy<Value = Value> {
-    leaf().prop_recursive(4, 48, 6, |inner| {
-        prop_oneof![
-            prop::collection::vec(inner.clone(), 0..6).prop_map(Value::Array),
-            prop::collection::vec(
-                (
-                    prop_oneof![prop::sample::select(KEYS).prop_map(String::from), ".{0,6}"],
-                    inner
-                ),
-                0..6
-            )
-            .prop_map(|kv| Value::Object(kv.into_iter().collect::<Map<_, _>>())),
-        ]
-    })
-}
-
-/// Every path (as a list of steps) of a value, the root included.
-fn paths(v: &Value, here: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
-    out.push(here.clone());
-    match v {
-        Value::Object(m) => {
-            for (k, child) in m {
-                here.push(Step::Key(k.clone()));
-                paths(child, here, out);
-                here.pop();
-            }
-        }
-        Value::Array(a) => {
-            for (i, child) in a.iter().enumerate() {
-                here.push(Step::Index(i));
-                paths(child, here, out);
-                here.pop();
-            }
-        }
-        _ => {}
-    }
-}
-
-#[derive(Clone, Debug)]
-enum Step {
-    Key(String),
-    Index(usize),
-}
-
-fn at<'a>(v: &'a mut Value, path: &[Step]) -> &'a mut Value {
-    path.iter().fold(v, |v, s| match s {
-        Step::Key(k) => &mut v[k.as_str()],
-        Step::Index(i) => &mut v[*i],
-    })
-}
-
-#[derive(Clone, Debug)]
-enum Mutation {
-    /// Replace the field at path number `n` (mod the number of paths).
-    Replace(usize, Value),
-    /// Add `key: value` to the object at path number `n`, if it is an object.
-    Insert(usize, String, Value),
-    /// Remove the field at path number `n`.
-    Remove(usize),
-}
-
-fn mutation() -> impl Strategy<Value = Mutation> {
-    prop_oneof![
-        4 => (any::<usize>(), arbitrary_value()).prop_map(|(n, v)| Mutation::Replace(n, v)),
-        2 => (any::<usize>(), prop::sample::select(KEYS), arbitrary_value())
-            .prop_map(|(n, k, v)| Mutation::Insert(n, k.to_owned(), v)),
-        1 => any::<usize>().prop_map(Mutation::Remove),
-    ]
-}
-
-fn apply(doc: &mut Value, m: &Mutation) {
-    let mut all = Vec::new();
-    paths(doc, &mut Vec::new(), &mut all);
-    match m {
-        Mutation::Replace(n, v) => *at(doc, &all[n % all.len()]) = v.clone(),
-        Mutation::Insert(n, k, v) => {
-            if let Value::Object(map) = at(doc, &all[n % all.len()]) {
-                map.insert(k.clone(), v.clone());
-            }
-        }
-        Mutation::Remove(n) => {
-            let path = &all[n % all.len()];
-            if let Some((last, parent)) = path.split_last() {
-                match (at(doc, parent), last) {
-                    (Value::Object(map), Step::Key(k)) => {
-                        map.remove(k);
-                    }
-                    (Value::Array(a), Step::Index(i)) => {
-                        a.remove(*i);
-                    }
-                    _ => {}
-                }
-            }
-        }
-    }
 }
 
 /// At most 10 000 runs: `MAX_RUNS` (10^7) legitimately costs gigabytes (docs/fuzzing.md).
@@ -262,7 +136,7 @@ proptest! {
 
     #[test]
     fn sweeps_with_arbitrary_fields_never_panic(
-        mutations in prop::collection::vec(mutation(), 1..4)
+        mutations in prop::collection::vec(mutation(KEYS), 1..4)
     ) {
         let mut doc = smoke_sweep();
         for m in &mutations {
@@ -272,13 +146,13 @@ proptest! {
     }
 
     #[test]
-    fn arbitrary_sweep_documents_never_panic(doc in arbitrary_value()) {
+    fn arbitrary_sweep_documents_never_panic(doc in arbitrary_value(KEYS)) {
         check_sweep(&doc);
     }
 
     #[test]
     fn results_with_arbitrary_records_never_panic(
-        picks in prop::collection::vec((0usize..12, prop::option::weighted(0.3, mutation())), 0..6),
+        picks in prop::collection::vec((0usize..12, prop::option::weighted(0.3, mutation(KEYS))), 0..6),
         cut in prop::option::of(any::<usize>()),
     ) {
         let records: Vec<Value> =

@@ -13,10 +13,12 @@
 //! - [`LinearLaw`]: `u = bias + Σ_m gains[m] (y_r^(m) − x_m) + y_r^(ρ)`, which can log what it
 //!   saw and publishes the number of `adapt` calls as its diagnostic `adapted`.
 //! - [`Parabola`]: the reference `y_d = a + b t + c t²/2` in closed form.
+//! - [`json`]: arbitrary JSON documents and field edits for the parsers' proptests.
 //! - Teams, graphs and runs: [`double_integrator_team`], [`chain_topology`],
 //!   [`random_topology`] (the graph crate's generators), [`run_recorded`], [`bits`].
 
 pub mod chain;
+pub mod json;
 
 use std::sync::{Arc, Mutex};
 

@@ -31,9 +31,10 @@ enum Task {
         /// Short horizon (for tests and CI); does not refresh `docs/`.
         #[arg(long)]
         quick: bool,
-        /// Cargo profile the `synctrack` binary is built with. The task runs in release; the
-        /// CI test passes `dev` to reuse the binary `cargo test` has already built.
-        #[arg(long, default_value = "release", hide = true)]
+        /// Cargo profile the `synctrack` binary is built with. `dev` (dependencies at
+        /// opt-level 3) shares the build cargo made for xtask, so a cold start compiles the
+        /// dependency tree once; its floats are the release build's, bit for bit.
+        #[arg(long, default_value = "dev")]
         cli_profile: String,
     },
     /// The performance table of docs/performance.md: paper wall time, per-agent-step cost

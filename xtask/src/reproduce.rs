@@ -1,5 +1,7 @@
 //! `cargo xtask reproduce-paper [--out DIR] [--quick]`: run `scenarios/paper.json` and its
-//! ablations with the release `synctrack` binary, draw the figures, and write the report.
+//! ablations with the `synctrack` binary (the `dev` profile unless `--cli-profile` says
+//! otherwise: same floats as release, one dependency build on a cold start), draw the
+//! figures, and write the report.
 //!
 //! Everything in the report is measured in this run; nothing is typed in by hand.
 
@@ -24,7 +26,8 @@ pub struct Options {
     pub out: PathBuf,
     /// Short horizon, and no refresh of `docs/` (for the CI test).
     pub quick: bool,
-    /// Cargo profile of the `synctrack` binary (`release` unless a test says otherwise).
+    /// Cargo profile of the `synctrack` binary: `dev` by default, which reuses the dependency
+    /// build cargo has just made for xtask itself (see `docs/performance.md`, "A cold start").
     pub cli_profile: String,
 }
 
@@ -58,6 +61,10 @@ impl RunResult {
         lookup(&self.summary, path)
             .and_then(Value::as_f64)
             .unwrap_or(f64::NAN)
+    }
+    /// A number of the summary that may be `null` (a time that never came).
+    fn opt(&self, path: &str) -> Option<f64> {
+        lookup(&self.summary, path).and_then(Value::as_f64)
     }
     fn diverged(&self) -> bool {
         self.exit_code != 0
@@ -96,7 +103,7 @@ fn set(v: &mut Value, path: &str, new: Value) -> Result<()> {
     Ok(())
 }
 
-/// Run one scenario value with the release binary into `dir`.
+/// Run one scenario value with the `synctrack` binary `bin` into `dir`.
 /// The scenario file actually run is kept as `DIR/scenarios/<name>.json`.
 fn run_one(
     bin: &Path,
@@ -125,31 +132,6 @@ fn run_one(
     })
 }
 
-/// Whether any input sat on its limit at recorded sample `k`.
-fn saturated_at(trace: &Trace, limit: f64, k: usize) -> bool {
-    trace
-        .agents
-        .iter()
-        .any(|a| a.u.get(k).is_some_and(|u| u.abs() >= limit * (1.0 - 1e-12)))
-}
-
-/// Time of the last recorded sample at which any input sat on its limit (None: never).
-fn last_saturation(trace: &Trace) -> Option<f64> {
-    let limit = trace.u_limit?;
-    (0..trace.len())
-        .rev()
-        .find(|&k| saturated_at(trace, limit, k))
-        .map(|k| trace.t[k])
-}
-
-/// Time of the first recorded sample at which any input sat on its limit (None: never).
-fn first_saturation(trace: &Trace) -> Option<f64> {
-    let limit = trace.u_limit?;
-    (0..trace.len())
-        .find(|&k| saturated_at(trace, limit, k))
-        .map(|k| trace.t[k])
-}
-
 /// First time after which max_i |y_i − y_d| stays below `band` until the end.
 fn settle_time(trace: &Trace, band: f64) -> Option<f64> {
     let err = max_abs_error(trace);
@@ -158,6 +140,18 @@ fn settle_time(trace: &Trace, band: f64) -> Option<f64> {
         None => trace.t.first().copied(),
         Some(k) if k + 1 < err.len() => Some(trace.t[k + 1]),
         Some(_) => None,
+    }
+}
+
+/// A fraction for a table: `0`, four decimals, or scientific notation when it is tiny (so
+/// one saturated sample in 240,000 does not print as 0.0000).
+fn fmt_fraction(x: f64) -> String {
+    if x == 0.0 {
+        "0".to_string()
+    } else if x.abs() < 1e-3 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.4}")
     }
 }
 
@@ -305,7 +299,7 @@ pub fn reproduce(opts: &Options) -> Result<()> {
         &certificate,
         (after, k, period),
         opts.quick,
-        total_s,
+        (total_s, &opts.cli_profile),
     );
     std::fs::write(out.join("reproduction.md"), &doc)?;
     print!("{}", ablation_table(&main, &ablations));
@@ -350,15 +344,15 @@ fn ablation_table(main: &RunResult, ablations: &[RunResult]) -> String {
         };
         let _ = writeln!(
             s,
-            "| `{}` | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.4} | {} | {:.1} | {:.2} |",
+            "| `{}` | {} | {} | {:.3e} | {:.3e} | {:.1} | {} | {} | {:.1} | {:.2} |",
             r.name,
             r.what,
             outcome,
             r.num("tracking.max_abs_error"),
             r.num("tracking.rms_error"),
             r.num("control.max_abs_u"),
-            r.num("control.saturated_fraction"),
-            fmt_opt(first_saturation(&r.trace), "s"),
+            fmt_fraction(r.num("control.saturated_fraction")),
+            fmt_opt(r.opt("control.first_saturated_t"), "s"),
             r.num("adaptation.max_phi_hat"),
             r.wall_s
         );
@@ -372,7 +366,7 @@ fn render_markdown(
     cert: &Value,
     (after, k, period): (f64, f64, f64),
     quick: bool,
-    total_s: f64,
+    (total_s, profile): (f64, &str),
 ) -> String {
     let mut s = String::new();
     let cmd = if quick {
@@ -386,7 +380,7 @@ fn render_markdown(
     );
     let _ = writeln!(
         s,
-        "This file is written by `{cmd}` (the whole task took {total_s:.1} s, release build of the runs)."
+        "This file is written by `{cmd}` (the whole task took {total_s:.1} s; the runs used the `{profile}` build of `synctrack`)."
     );
     let _ = writeln!(
         s,
@@ -440,9 +434,9 @@ fn render_markdown(
     let limit = main.trace.u_limit.unwrap_or(f64::NAN);
     let _ = writeln!(
         s,
-        "| control inputs are bounded, within ±400 mrad | max \\|u_i\\| = **{umax:.1} mrad** (limit ±{limit} mrad); saturated fraction of samples {:.4}; {} | {} |",
-        main.num("control.saturated_fraction"),
-        last_saturation(&main.trace).map_or_else(
+        "| control inputs are bounded, within ±400 mrad | max \\|u_i\\| = **{umax:.1} mrad** (limit ±{limit} mrad); saturated fraction of samples {}; {} | {} |",
+        fmt_fraction(main.num("control.saturated_fraction")),
+        main.opt("control.last_saturated_t").map_or_else(
             || "no sample saturated".to_string(),
             |t| format!("last saturated sample at {t:.2} s")
         ),
@@ -535,7 +529,7 @@ fn sample_rate_note(main: &RunResult, slow: &RunResult, k: f64, period: f64) -> 
              not stop it): inputs on their limits in {:.0} % of the samples from t = {}, \
              largest error {:.2} m, and φ̂ ran away to {:.0} (the 1 kHz run peaks at {phi:.1})",
             100.0 * slow.num("control.saturated_fraction"),
-            fmt_opt(first_saturation(&slow.trace), "s"),
+            fmt_opt(slow.opt("control.first_saturated_t"), "s"),
             slow.num("tracking.max_abs_error"),
             slow.num("adaptation.max_phi_hat"),
         )

@@ -182,10 +182,10 @@ fn report(setup: &RunSetup, outcome: &RunOutcome, late: &Metrics, trim: &Trim) {
 fn main() -> Result<(), Box<dyn Error>> {
     let setup = paper_setup()?;
     let (team, trim) = paper_team()?;
-    // The last 5 s, at the same instants as the setup's own metrics.
+    // The last 5 s, over every sample like the setup's own metrics.
     let mut late = MetricsAccumulator::new(
         setup.followers(),
-        setup.record_every(),
+        1,
         HORIZON - LATE,
         team.laws[0].diagnostic_names(),
     );

@@ -1,6 +1,7 @@
-//! The metrics accumulator: the numbers of `summary.json`, over every follower, at the
-//! recorded sample instants (every `every`-th sample), accumulated in agent order so the
-//! result does not depend on the thread count.
+//! The metrics accumulator: the numbers of `summary.json`, over every follower and every
+//! control sample (a run's pipeline passes `every = 1`; the record decimation is for
+//! trace.csv only), accumulated in agent order so the result does not depend on the thread
+//! count.
 
 use serde::Serialize;
 
@@ -11,7 +12,7 @@ use crate::observe::{Decimation, Observer, Sample};
 pub struct AgentTracking {
     /// Follower id (1-based).
     pub agent: usize,
-    /// max |y_i − y_d| over recorded samples with t ≥ after.
+    /// max |y_i − y_d| over the samples with t ≥ after.
     pub max_abs_error: f64,
     /// RMS of y_i − y_d over the same samples.
     pub rms_error: f64,
@@ -35,18 +36,22 @@ pub struct Tracking {
 /// Input statistics (`summary.control`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ControlStats {
-    /// max |u_i| over all recorded samples and agents.
+    /// max |u_i| over all samples and agents.
     pub max_abs_u: f64,
+    /// max |u_i| over the samples with t ≥ after (0 when none counted).
+    pub max_abs_u_after: f64,
     /// Fraction of (sample, agent) pairs at which u was saturated.
     pub saturated_fraction: f64,
     /// The same fraction over samples with t ≥ after only.
     pub saturated_fraction_after: f64,
-    /// Last recorded time at which some input was saturated (null if never).
+    /// First sample time at which some input was saturated (null if never).
+    pub first_saturated_t: Option<f64>,
+    /// Last sample time at which some input was saturated (null if never).
     pub last_saturated_t: Option<f64>,
 }
 
 /// The law's diagnostics (`summary.adaptation`): for each name its largest value over all
-/// recorded samples and agents, serialised as `{"max_NAME": value, …}` in the law's order
+/// samples and agents, serialised as `{"max_NAME": value, …}` in the law's order
 /// (the paper's law: `max_theta_norm`, `max_phi_hat`). Null when nothing was recorded.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct AdaptationStats {
@@ -107,8 +112,10 @@ pub struct MetricsAccumulator {
     sat: u64,
     pairs_after: u64,
     sat_after: u64,
+    first_sat: Option<f64>,
     last_sat: Option<f64>,
     max_u: f64,
+    max_u_after: f64,
     diag_names: Vec<String>,
     diag_max: Vec<f64>,
     eta_min: f64,
@@ -129,8 +136,10 @@ impl MetricsAccumulator {
             sat: 0,
             pairs_after: 0,
             sat_after: 0,
+            first_sat: None,
             last_sat: None,
             max_u: 0.0,
+            max_u_after: 0.0,
             diag_max: vec![f64::NEG_INFINITY; diagnostic_names.len()],
             diag_names: diagnostic_names,
             eta_min: f64::INFINITY,
@@ -160,8 +169,10 @@ impl MetricsAccumulator {
             },
             control: ControlStats {
                 max_abs_u: self.max_u,
+                max_abs_u_after: self.max_u_after,
                 saturated_fraction: frac(self.sat, self.pairs),
                 saturated_fraction_after: frac(self.sat_after, self.pairs_after),
+                first_saturated_t: self.first_sat,
                 last_saturated_t: self.last_sat,
             },
             adaptation: AdaptationStats {
@@ -209,6 +220,7 @@ impl Observer for MetricsAccumulator {
                 let e = a.y - y_d;
                 self.max_err[i] = self.max_err[i].max(e.abs());
                 self.sum_sq[i] += e * e;
+                self.max_u_after = self.max_u_after.max(a.u.abs());
             }
             self.max_u = self.max_u.max(a.u.abs());
             for (m, &v) in self.diag_max.iter_mut().zip(a.diagnostics) {
@@ -232,6 +244,7 @@ impl Observer for MetricsAccumulator {
             self.pairs_after += n;
         }
         if any_sat {
+            self.first_sat.get_or_insert(s.t);
             self.last_sat = Some(s.t);
         }
     }

@@ -239,7 +239,7 @@ impl RunSetup {
     }
 
     /// Record every `every`-th sample (≥ 1) of the followers `agents` (1-based, strictly
-    /// increasing). The metrics use the same instants.
+    /// increasing). The metrics count every sample whatever `every` is.
     pub fn with_record(mut self, every: u64, agents: Vec<usize>) -> Result<Self, SimError> {
         if every == 0 {
             return Err(setup_error("record every must be at least 1"));
@@ -450,12 +450,8 @@ pub fn run<P: Plant, L: ControlLaw>(
     )
     .map_err(setup_error)?;
     recorder.set_u_limit(u_limit);
-    let mut metrics = MetricsAccumulator::new(
-        setup.followers,
-        setup.record_every,
-        setup.metrics_after,
-        names,
-    );
+    // every control sample counts; the record decimation is for trace.csv only
+    let mut metrics = MetricsAccumulator::new(setup.followers, 1, setup.metrics_after, names);
     let reference: Box<dyn Reference> = Box::new(setup.reference.clone());
     let (state, comm, cfg) = (
         setup.reference_state.clone(),

@@ -294,7 +294,7 @@ impl Default for RecordSpec {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MetricsSpec {
-    /// Errors |y_i − y_d| count at recorded samples with t ≥ after (s, default 0).
+    /// Errors |y_i − y_d| count at every control sample with t ≥ after (s, default 0).
     #[serde(default)]
     pub after: f64,
 }

@@ -7,12 +7,10 @@ use std::time::Duration;
 
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::Value;
-use synctrack_sim::SimError;
-use synctrack_sim::scenario::{Registry, Scenario};
+use synctrack_sim::scenario::Registry;
+use synctrack_sim::sweep::SimExecutor;
 use synctrack_sweep::{
-    Executor, Observer, Plan, RESULTS_FILE, RunFailure, RunOptions, RunRecord, Shard, Sweep,
-    SweepError, merge, run_sweep,
+    Observer, Plan, RESULTS_FILE, RunOptions, RunRecord, Shard, Sweep, SweepError, merge, run_sweep,
 };
 
 use crate::Failure;
@@ -104,10 +102,7 @@ fn run_cmd(args: SweepRunArgs, registry: &Registry) -> Result<(), Failure> {
         shard,
         resume: args.resume,
     };
-    let executor = SimExecutor {
-        origin: file.display().to_string(),
-        registry: registry.clone(),
-    };
+    let executor = SimExecutor::new(file.display().to_string(), registry.clone());
     let mut progress = Progress::new(args.quiet);
     let outcome = run_sweep(&sweep, &executor, &options, &mut progress);
     progress.bar.finish_and_clear();
@@ -250,54 +245,5 @@ impl Observer for Progress {
         if status.is_some_and(|s| s == "lost_tracking") {
             self.lost_tracking += 1;
         }
-    }
-}
-
-/// The executor of `synctrack sweep`: validate and run each scenario with `synctrack-sim`,
-/// exactly as `synctrack run` does. `summary.performance` (wall-clock figures) goes into the
-/// record's `timing`; a diverged run is a record with its error and the summary up to then.
-struct SimExecutor {
-    origin: String,
-    registry: Registry,
-}
-
-impl SimExecutor {
-    fn scenario(&self, value: &Value) -> Result<Scenario, String> {
-        Scenario::from_value_with(value.clone(), &self.origin, &self.registry).map_err(
-            |e| match e {
-                SimError::Scenario { field, .. } => field.to_string(),
-                other => other.to_string(),
-            },
-        )
-    }
-}
-
-impl Executor for SimExecutor {
-    fn check(&self, scenario: &Value) -> Result<(), String> {
-        self.scenario(scenario).map(|_| ())
-    }
-
-    fn run(&self, scenario: &Value) -> Result<Value, RunFailure> {
-        let scenario = self.scenario(scenario).map_err(RunFailure::Invalid)?;
-        let outcome = scenario.run(&mut []).map_err(|e| {
-            if e.is_bad_input() {
-                RunFailure::Invalid(e.to_string())
-            } else {
-                RunFailure::failed(e.to_string())
-            }
-        })?;
-        let summary = serde_json::to_value(scenario.summary(&outcome))
-            .map_err(|e| RunFailure::failed(format!("cannot encode the summary: {e}")))?;
-        match &outcome.error {
-            None => Ok(summary),
-            Some(divergence) => Err(RunFailure::Failed {
-                message: divergence.to_string(),
-                summary: Some(summary),
-            }),
-        }
-    }
-
-    fn timing_keys(&self) -> &[&str] {
-        &["performance"]
     }
 }

@@ -77,6 +77,15 @@ pub enum SimError {
         /// The solver's message.
         reason: String,
     },
+    /// An observer asked the run to stop ([`crate::observe::Observer::stop_requested`]),
+    /// after sample `k` at time `t`; no outcome is produced.
+    #[error("run interrupted at t = {t} s (sample {k})")]
+    Interrupted {
+        /// Time of the last sample computed (s).
+        t: f64,
+        /// Its index.
+        k: u64,
+    },
     /// Writing an output failed.
     #[error("I/O: {0}")]
     Io(#[from] std::io::Error),

@@ -31,6 +31,7 @@
 //!   [`scenario::Registry`]: the built-in plants and laws, plus any a user crate registers.
 //! - [`trace`]: the recorded run and the `trace.csv` contract (columns, writer, reader).
 //! - [`output`]: `summary.json` exactly as `docs/interfaces.md` specifies.
+//! - [`sweep`]: [`sweep::SimExecutor`], what one run of a `synctrack-sweep` sweep is.
 //!
 //! ```
 //! use synctrack_sim::scenario::Scenario;
@@ -55,6 +56,7 @@ pub mod pipeline;
 pub mod reference;
 pub mod runner;
 pub mod scenario;
+pub mod sweep;
 pub mod trace;
 
 pub use error::{Divergence, InvalidField, SimError};

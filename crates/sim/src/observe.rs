@@ -141,6 +141,37 @@ impl<'a> Sample<'a> {
 pub trait Observer {
     /// Called once per sample, in order of `k`.
     fn observe(&mut self, sample: &Sample<'_>);
+
+    /// Asked after every sample, once all observers have seen it: `true` stops the run
+    /// there with [`SimError::Interrupted`](crate::SimError::Interrupted) (a Ctrl-C from
+    /// the Python bindings, say). Default: never.
+    fn stop_requested(&self) -> bool {
+        false
+    }
+}
+
+/// Stops a run as soon as `flag` is set (from another thread, or a signal handler's flag).
+///
+/// ```
+/// use std::sync::atomic::{AtomicBool, Ordering};
+/// use synctrack_sim::observe::StopFlag;
+/// use synctrack_sim::SimError;
+/// use synctrack_sim::scenario::Scenario;
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.json");
+/// let scenario = Scenario::load(std::path::Path::new(path)).unwrap();
+/// let flag = AtomicBool::new(true); // already set: stops after the first sample
+/// let err = scenario.run(&mut [&mut StopFlag(&flag)]).unwrap_err();
+/// assert!(matches!(err, SimError::Interrupted { k: 0, .. }));
+/// # let _ = Ordering::Relaxed;
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct StopFlag<'a>(pub &'a std::sync::atomic::AtomicBool);
+
+impl Observer for StopFlag<'_> {
+    fn observe(&mut self, _: &Sample<'_>) {}
+    fn stop_requested(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
 }
 
 /// Records every `every`-th sample (k = 0, every, 2·every, …) of the chosen followers.

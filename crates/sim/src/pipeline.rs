@@ -428,7 +428,8 @@ impl RunOutcome {
 /// Run `team` on `setup` with the trace recorder and metrics accumulator the setup defines,
 /// plus `extra` observers (progress). Divergence and integrator failures are not an `Err`:
 /// see [`RunOutcome::error`]. `Err` is a team that does not fit the setup (sizes, relative
-/// degree, internal dimension, laws that disagree on their reference).
+/// degree, internal dimension, laws that disagree on their reference), or a run that an
+/// observer stopped ([`SimError::Interrupted`]), which has no outcome.
 pub fn run<P: Plant, L: ControlLaw>(
     setup: &RunSetup,
     team: Team<P, L>,

@@ -359,6 +359,9 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
             for o in observers.iter_mut() {
                 o.observe(&sample);
             }
+            if observers.iter().any(|o| o.stop_requested()) {
+                return Err(SimError::Interrupted { t, k });
+            }
             if last {
                 break;
             }

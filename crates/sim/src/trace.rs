@@ -130,6 +130,27 @@ impl Trace {
     pub fn agent_columns(&self) -> Vec<String> {
         column_stems(&self.diagnostic_names, self.internal_dim())
     }
+    /// Every `trace.csv` column in file order, named as in the header (`t`, `y_d`, `y_1`,
+    /// `u_1`, …), with its series. [`write_csv`] writes exactly these.
+    ///
+    /// ```
+    /// use synctrack_sim::Trace;
+    /// let trace = Trace::new(2);
+    /// let names: Vec<String> = trace.columns().into_iter().map(|(n, _)| n).collect();
+    /// assert_eq!(names, ["t", "y_d", "y_1", "u_1", "s_1", "eta_1", "y_2", "u_2", "s_2", "eta_2"]);
+    /// ```
+    pub fn columns(&self) -> Vec<(String, &[f64])> {
+        let stems = self.agent_columns();
+        let mut cols = Vec::with_capacity(2 + self.agents.len() * stems.len());
+        cols.push(("t".to_string(), self.t.as_slice()));
+        cols.push(("y_d".to_string(), self.y_d.as_slice()));
+        for (a, id) in self.agents.iter().zip(&self.agent_ids) {
+            for (c, stem) in stems.iter().enumerate() {
+                cols.push((format!("{stem}_{id}"), self.column(a, c)));
+            }
+        }
+        cols
+    }
     /// The series of column `c` (an index into [`Trace::agent_columns`]) of one follower.
     fn column<'a>(&self, a: &'a AgentSeries, c: usize) -> &'a [f64] {
         let nd = self.diagnostic_names.len();
@@ -156,30 +177,24 @@ fn column_mut(nd: usize, a: &mut AgentSeries, c: usize) -> &mut Vec<f64> {
 
 /// Write `trace` as CSV: the header (see the module docs), then one row per recorded sample.
 pub fn write_csv<W: Write>(trace: &Trace, mut w: W) -> io::Result<()> {
-    let stems = trace.agent_columns();
-    let mut line = String::with_capacity(64 + trace.agents.len() * stems.len() * 20);
-    line.push_str("t,y_d");
-    for id in &trace.agent_ids {
-        for name in &stems {
+    let columns = trace.columns();
+    let mut line = String::with_capacity(64 + columns.len() * 20);
+    for (i, (name, _)) in columns.iter().enumerate() {
+        if i > 0 {
             line.push(',');
-            line.push_str(name);
-            line.push('_');
-            line.push_str(&id.to_string());
         }
+        line.push_str(name);
     }
     line.push('\n');
     w.write_all(line.as_bytes())?;
     let mut buf = zmij::Buffer::new();
     for k in 0..trace.len() {
         line.clear();
-        line.push_str(buf.format(trace.t[k]));
-        line.push(',');
-        line.push_str(buf.format(trace.y_d[k]));
-        for a in &trace.agents {
-            for c in 0..stems.len() {
+        for (i, (_, series)) in columns.iter().enumerate() {
+            if i > 0 {
                 line.push(',');
-                line.push_str(buf.format(trace.column(a, c)[k]));
             }
+            line.push_str(buf.format(series[k]));
         }
         line.push('\n');
         w.write_all(line.as_bytes())?;

@@ -2,7 +2,7 @@
 //!
 //! Parameter sweeps over scenarios: parallel, resumable after a kill, shardable across a
 //! cluster's job array. The crate knows scenarios only as JSON values; what a run *is* comes
-//! from an [`Executor`] (the CLI wires the runner of `synctrack-sim`), so this crate does not
+//! from an [`Executor`] (`synctrack_sim::sweep::SimExecutor` wires the runner), so this crate does not
 //! depend on the runner.
 //!
 //! A tour:

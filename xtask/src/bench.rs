@@ -11,7 +11,9 @@
 //! - the bare cost of the basis evaluation plus the θ̂ update from the criterion bench
 //!   `rbf_basis/n10_l40_basis_and_theta_update` (its `estimates.json`), and the ratio;
 //! - the same paper algorithm in plain numpy (`xtask/peer/paper_numpy.py`), when numpy is
-//!   installed.
+//!   installed;
+//! - the paper run from Python (`synctrack.run`, `xtask/peer/python_paper.py`) against the
+//!   CLI process, when the Python package is installed (`pip install ./crates/python`).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -140,6 +142,37 @@ fn numpy_peer(root: &Path, horizon: f64) -> Option<f64> {
     text.split_whitespace()
         .find_map(|w| w.strip_prefix("wall_s="))
         .and_then(|w| w.parse().ok())
+}
+
+/// Time `synctrack.run` on the paper scenario from Python: `(median, min, max)` seconds,
+/// or why it was skipped.
+fn python_peer(root: &Path, reps: usize) -> Result<(f64, f64, f64), String> {
+    let out = Command::new("python3")
+        .arg(root.join("xtask/peer/python_paper.py"))
+        .arg(root.join("scenarios/paper.json"))
+        .arg("--reps")
+        .arg(reps.to_string())
+        .output()
+        .map_err(|e| format!("python3 not available ({e})"))?;
+    if out.status.code() == Some(3) {
+        return Err("the Python package is not installed (pip install ./crates/python)".into());
+    }
+    if !out.status.success() {
+        return Err(format!(
+            "python_paper.py failed: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    let field = |key: &str| {
+        text.split_whitespace()
+            .find_map(|w| w.strip_prefix(key))
+            .and_then(|w| w.parse::<f64>().ok())
+    };
+    match (field("wall_s="), field("min_s="), field("max_s=")) {
+        (Some(w), Some(lo), Some(hi)) => Ok((w, lo, hi)),
+        _ => Err(format!("python_paper.py printed no timing: {text}")),
+    }
 }
 
 /// Run the task.
@@ -309,6 +342,27 @@ pub fn bench(opts: &Options) -> Result<()> {
                 notes,
                 "- numpy peer skipped: python3 with numpy not available"
             );
+        }
+    }
+
+    // 5. The paper run from Python against the CLI process.
+    match python_peer(&root, reps) {
+        Ok((w, lo, hi)) => {
+            let _ = writeln!(
+                table,
+                "| paper run from Python, `synctrack.run` in one interpreter (median of {reps}) | {:.1} ms (min {:.1}, max {:.1}) |",
+                1e3 * w,
+                1e3 * lo,
+                1e3 * hi
+            );
+            let _ = writeln!(
+                table,
+                "| paper run from Python / CLI process (target ≤ 1.3) | {:.2} |",
+                w / paper_wall
+            );
+        }
+        Err(why) => {
+            let _ = writeln!(notes, "- Python row skipped: {why}");
         }
     }
 

@@ -154,28 +154,6 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     }
 }
 
-/// `(θ·ψ, ‖θ‖²)` with four partial sums so the compiler can vectorise the reductions.
-#[inline]
-fn dot_and_norm2(theta: &[f64], psi: &[f64]) -> (f64, f64) {
-    let mut dot = [0.0; 4];
-    let mut nrm = [0.0; 4];
-    let (tc, pc) = (theta.chunks_exact(4), psi.chunks_exact(4));
-    let (tr, pr) = (tc.remainder(), pc.remainder());
-    for (t, p) in tc.zip(pc) {
-        for j in 0..4 {
-            dot[j] += t[j] * p[j];
-            nrm[j] += t[j] * t[j];
-        }
-    }
-    let mut d = (dot[0] + dot[1]) + (dot[2] + dot[3]);
-    let mut n = (nrm[0] + nrm[1]) + (nrm[2] + nrm[3]);
-    for (t, p) in tr.iter().zip(pr) {
-        d += t * p;
-        n += t * t;
-    }
-    (d, n)
-}
-
 impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
     fn relative_degree(&self) -> usize {
         self.rho
@@ -215,8 +193,7 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
         let (nn_term, theta_norm2) = if self.theta.is_empty() {
             (0.0, 0.0)
         } else {
-            self.nn.basis(&self.z, &mut self.psi);
-            dot_and_norm2(&self.theta, &self.psi)
+            self.nn.basis_dot(&self.theta, &self.z, &mut self.psi)
         };
         let v = nn_term + self.k * s + 0.5 * self.phi_hat * s;
         let u_raw = -self.direction * v;

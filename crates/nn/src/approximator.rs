@@ -81,6 +81,15 @@ pub trait Approximator: Send + Sync {
         theta.iter().zip(psi.iter()).map(|(t, p)| t * p).sum()
     }
 
+    /// The basis into `psi` and `(θᵀψ, ‖θ‖²)` (`theta.len() == num_basis()`), the two
+    /// reductions formed as [`dot_and_norm2`] forms them. The default calls
+    /// [`Approximator::basis`] then [`dot_and_norm2`]; an implementation may fold the
+    /// reductions into its basis pass ([`crate::RbfNetwork`] does, bit-identically).
+    fn basis_dot(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
+        self.basis(z, psi);
+        dot_and_norm2(theta, psi)
+    }
+
     /// Allocating convenience for [`Approximator::basis`].
     fn basis_vec(&self, z: &[f64]) -> Vec<f64> {
         let mut psi = vec![0.0; self.num_basis()];
@@ -101,6 +110,10 @@ impl<A: Approximator + ?Sized> Approximator for Arc<A> {
     #[inline]
     fn basis(&self, z: &[f64], psi: &mut [f64]) {
         (**self).basis(z, psi);
+    }
+    #[inline]
+    fn basis_dot(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
+        (**self).basis_dot(theta, z, psi)
     }
     fn basis_with_gradient(
         &self,
@@ -127,6 +140,10 @@ impl<A: Approximator + ?Sized> Approximator for Box<A> {
     fn basis(&self, z: &[f64], psi: &mut [f64]) {
         (**self).basis(z, psi);
     }
+    #[inline]
+    fn basis_dot(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
+        (**self).basis_dot(theta, z, psi)
+    }
     fn basis_with_gradient(
         &self,
         z: &[f64],
@@ -138,4 +155,30 @@ impl<A: Approximator + ?Sized> Approximator for Box<A> {
     fn has_gradient(&self) -> bool {
         (**self).has_gradient()
     }
+}
+
+/// `(θ·ψ, ‖θ‖²)` over `min(θ.len(), ψ.len())` entries, with four partial sums (entry `k` into
+/// sum `k mod 4`, in increasing `k`; the sums combined as `(s0 + s1) + (s2 + s3)`; the
+/// `len mod 4` tail entries added after, in order) so that the compiler can vectorise the
+/// reductions. This order is part of the contract: [`Approximator::basis_dot`]
+/// implementations reproduce it bit for bit.
+#[inline]
+pub fn dot_and_norm2(theta: &[f64], psi: &[f64]) -> (f64, f64) {
+    let mut dot = [0.0; 4];
+    let mut nrm = [0.0; 4];
+    let (tc, pc) = (theta.chunks_exact(4), psi.chunks_exact(4));
+    let (tr, pr) = (tc.remainder(), pc.remainder());
+    for (t, p) in tc.zip(pc) {
+        for j in 0..4 {
+            dot[j] += t[j] * p[j];
+            nrm[j] += t[j] * t[j];
+        }
+    }
+    let mut d = (dot[0] + dot[1]) + (dot[2] + dot[3]);
+    let mut n = (nrm[0] + nrm[1]) + (nrm[2] + nrm[3]);
+    for (t, p) in tr.iter().zip(pr) {
+        d += t * p;
+        n += t * t;
+    }
+    (d, n)
 }

@@ -14,15 +14,15 @@
 //! a NaN argument gives NaN.
 
 /// Arguments below this give exactly 0.
-const X_MIN: f64 = -708.0;
+pub(crate) const X_MIN: f64 = -708.0;
 /// `1.5 · 2^52`: adding it to `|y| < 2^51` rounds `y` to the nearest integer.
-const SHIFT: f64 = 6_755_399_441_055_744.0;
+pub(crate) const SHIFT: f64 = 6_755_399_441_055_744.0;
 /// `ln 2` split so that `n · LN2_HI` is exact for `|n| < 2^20` (fdlibm's constants).
-const LN2_HI: f64 = 6.931_471_803_691_238e-1;
-const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+pub(crate) const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+pub(crate) const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 
 /// Coefficients `q_0..q_9` of `q(r) ≈ (eʳ − 1 − r)/r²` (near-minimax, see the module docs).
-const Q: [f64; 10] = [
+pub(crate) const Q: [f64; 10] = [
     0.500_000_000_000_000_1,
     0.166_666_666_666_666_69,
     0.041_666_666_666_624_164,

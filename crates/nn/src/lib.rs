@@ -39,6 +39,8 @@
 #![warn(missing_docs)]
 
 mod approximator;
+#[cfg(target_arch = "x86_64")]
+mod avx2;
 mod error;
 mod fastexp;
 mod halton;
@@ -46,7 +48,7 @@ mod layout;
 mod rbf;
 mod spec;
 
-pub use approximator::Approximator;
+pub use approximator::{Approximator, dot_and_norm2};
 pub use error::NnError;
 pub use halton::{first_primes, halton, halton_into, radical_inverse};
 pub use layout::{CentreLayout, MAX_CENTRE_ENTRIES, MAX_NODES};

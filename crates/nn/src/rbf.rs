@@ -29,7 +29,21 @@ pub struct RbfNetwork {
     centres_t: Vec<f64>,
     /// `1 / (scale_d · width)`.
     gain: Vec<f64>,
+    /// The same as `centres_t`, in blocks of [`LANES`] centres: block `q` holds, for each
+    /// input `d`, the [`LANES`] values `c_kd / w` of centres `k = q·LANES ..`, the last block
+    /// padded with zeros (padded lanes are computed and dropped).
+    centres_c: Vec<f64>,
 }
+
+/// Centres per block of the basis kernel: two AVX2 registers of accumulators, which stay in
+/// registers over the loop on the inputs.
+const LANES: usize = 8;
+#[cfg(target_arch = "x86_64")]
+const _: () = assert!(LANES == crate::avx2::LANES);
+
+/// Inputs up to this many take the blocked kernel (the ẑ of one evaluation sit in a stack
+/// array); wider networks take the row-by-row loop.
+const MAX_BLOCKED_INPUTS: usize = 64;
 
 impl RbfNetwork {
     /// Build a network from row-major centres (`centres.len() = l · inputs`, normalised
@@ -88,6 +102,14 @@ impl RbfNetwork {
                 centres_t[d * nodes + k] = c / width;
             }
         }
+        let blocks = nodes.div_ceil(LANES);
+        let mut centres_c = vec![0.0; blocks * inputs * LANES];
+        for (k, row) in centres.chunks_exact(inputs).enumerate() {
+            let (q, lane) = (k / LANES, k % LANES);
+            for (d, &c) in row.iter().enumerate() {
+                centres_c[(q * inputs + d) * LANES + lane] = c / width;
+            }
+        }
         Ok(Self {
             inputs,
             nodes,
@@ -97,6 +119,7 @@ impl RbfNetwork {
             centres,
             centres_t,
             gain,
+            centres_c,
         })
     }
 
@@ -160,10 +183,96 @@ impl RbfNetwork {
     /// The basis with whatever instruction set the build targets (SSE2 on plain x86-64).
     #[inline(always)]
     fn basis_portable(&self, z: &[f64], psi: &mut [f64]) {
+        if self.inputs <= MAX_BLOCKED_INPUTS {
+            self.blocked::<false>(z, &[], psi);
+            return;
+        }
         self.distances(z, psi);
         for p in psi.iter_mut() {
             *p = exp_nonpos(-*p);
         }
+    }
+
+    /// The basis and `(θᵀψ, ‖θ‖²)` in one pass, portable instruction set.
+    #[inline(always)]
+    fn basis_dot_portable(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
+        if self.inputs <= MAX_BLOCKED_INPUTS && theta.len() == self.nodes {
+            return self.blocked::<true>(z, theta, psi);
+        }
+        self.basis_portable(z, psi);
+        crate::dot_and_norm2(theta, psi)
+    }
+
+    /// The blocked kernel: for each block of [`LANES`] centres, the squared distances
+    /// accumulate in [`LANES`] locals over the inputs (no iterator adaptors, no stores in the
+    /// inner loop), then `exp`, then (with `DOT`) the block's share of θᵀψ and ‖θ‖².
+    ///
+    /// Every sum is formed in the order of the row-by-row loop ([`Self::distances`]: inputs
+    /// `0..n` in turn) and of [`crate::dot_and_norm2`] (four partial sums, `k mod 4`, the
+    /// tail after), so the results are bit-identical to those (tested).
+    #[inline(always)]
+    fn blocked<const DOT: bool>(&self, z: &[f64], theta: &[f64], psi: &mut [f64]) -> (f64, f64) {
+        let (n, l) = (self.inputs, self.nodes);
+        assert!(z.len() == n && psi.len() == l && n <= MAX_BLOCKED_INPUTS);
+        let mut zh_buf = [0.0f64; MAX_BLOCKED_INPUTS];
+        let zh = &mut zh_buf[..n];
+        for d in 0..n {
+            zh[d] = (z[d] - self.offset[d]) * self.gain[d];
+        }
+        let mut dot = [0.0f64; 4];
+        let mut nrm = [0.0f64; 4];
+        for (q, block) in self.centres_c.chunks_exact(n * LANES).enumerate() {
+            let mut acc = [0.0f64; LANES];
+            for (&zd, row) in zh.iter().zip(block.chunks_exact(LANES)) {
+                let row: &[f64; LANES] = row.try_into().unwrap();
+                for j in 0..LANES {
+                    let e = zd - row[j];
+                    acc[j] += e * e;
+                }
+            }
+            let mut p = [0.0f64; LANES];
+            for j in 0..LANES {
+                p[j] = exp_nonpos(-acc[j]);
+            }
+            let base = q * LANES;
+            if base + LANES <= l {
+                let out: &mut [f64; LANES] = (&mut psi[base..base + LANES]).try_into().unwrap();
+                *out = p;
+                if DOT {
+                    let t: &[f64; LANES] = theta[base..base + LANES].try_into().unwrap();
+                    for g in 0..LANES / 4 {
+                        for j in 0..4 {
+                            let (tj, pj) = (t[4 * g + j], p[4 * g + j]);
+                            dot[j] += tj * pj;
+                            nrm[j] += tj * tj;
+                        }
+                    }
+                }
+            } else {
+                let valid = l - base;
+                psi[base..].copy_from_slice(&p[..valid]);
+                if DOT {
+                    let t = &theta[base..];
+                    let whole = valid - valid % 4;
+                    for k in 0..whole {
+                        dot[k % 4] += t[k] * p[k];
+                        nrm[k % 4] += t[k] * t[k];
+                    }
+                }
+            }
+        }
+        // The tail (l mod 4 entries, all in the last block) comes after the four partial
+        // sums, as in dot_and_norm2.
+        let mut d = (dot[0] + dot[1]) + (dot[2] + dot[3]);
+        let mut m = (nrm[0] + nrm[1]) + (nrm[2] + nrm[3]);
+        if DOT {
+            let tail = l - l % 4;
+            for (t, p) in theta[tail..].iter().zip(&psi[tail..]) {
+                d += t * p;
+                m += t * t;
+            }
+        }
+        (d, m)
     }
 
     /// The same code compiled for AVX2 (four f64 lanes instead of two), chosen at run time
@@ -173,7 +282,58 @@ impl RbfNetwork {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn basis_avx2(&self, z: &[f64], psi: &mut [f64]) {
+        if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes {
+            let mut zh = [0.0f64; MAX_BLOCKED_INPUTS];
+            let zh = self.normalised(z, &mut zh);
+            crate::avx2::blocked(&self.centres_c, zh, None, psi);
+            return;
+        }
         self.basis_portable(z, psi);
+    }
+
+    /// [`Self::basis_dot_portable`] compiled for AVX2, as [`Self::basis_avx2`].
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn basis_dot_avx2(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
+        if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes && theta.len() == self.nodes
+        {
+            let mut zh = [0.0f64; MAX_BLOCKED_INPUTS];
+            let zh = self.normalised(z, &mut zh);
+            return crate::avx2::blocked(&self.centres_c, zh, Some(theta), psi);
+        }
+        self.basis_dot_portable(theta, z, psi)
+    }
+
+    /// `ẑ_d = (Z_d − offset_d)/(scale_d w)` into the front of `buf`.
+    #[inline(always)]
+    fn normalised<'b>(&self, z: &[f64], buf: &'b mut [f64; MAX_BLOCKED_INPUTS]) -> &'b [f64] {
+        let n = self.inputs;
+        assert!(z.len() == n && n <= MAX_BLOCKED_INPUTS);
+        for d in 0..n {
+            buf[d] = (z[d] - self.offset[d]) * self.gain[d];
+        }
+        &buf[..n]
+    }
+
+    /// The row-by-row loop of the first implementation (no blocks, no fused dot), kept as
+    /// the reference the blocked kernel is tested bit for bit against.
+    #[doc(hidden)]
+    pub fn basis_row_by_row(&self, z: &[f64], psi: &mut [f64]) {
+        self.distances(z, psi);
+        for p in psi.iter_mut() {
+            *p = exp_nonpos(-*p);
+        }
+    }
+
+    /// The portable fused pass, for the test that it agrees with the dispatched one.
+    #[doc(hidden)]
+    pub fn basis_dot_without_dispatch(
+        &self,
+        theta: &[f64],
+        z: &[f64],
+        psi: &mut [f64],
+    ) -> (f64, f64) {
+        self.basis_dot_portable(theta, z, psi)
     }
 
     /// The portable path, for the test that it agrees with the dispatched one.
@@ -227,6 +387,20 @@ impl Approximator for RbfNetwork {
             return;
         }
         self.basis_portable(z, psi);
+    }
+
+    /// The blocked kernel of [`Approximator::basis`] with θᵀψ and ‖θ‖² folded into its pass
+    /// (same dispatch; bit-identical to `basis` followed by [`crate::dot_and_norm2`]).
+    #[inline]
+    fn basis_dot(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: `basis_dot_avx2` only requires the AVX2 instruction set, detected just
+            // now on this CPU.
+            #[allow(unsafe_code)]
+            return unsafe { self.basis_dot_avx2(theta, z, psi) };
+        }
+        self.basis_dot_portable(theta, z, psi)
     }
 
     /// `grad[k * n + d] = ∂ψ_k/∂Z_d = −2 ψ_k (Ẑ_d − c_kd) / (w² scale_d)`.

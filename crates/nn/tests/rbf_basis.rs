@@ -154,3 +154,75 @@ fn dispatched_basis_is_bit_identical_to_the_portable_one() {
         }
     }
 }
+
+/// The blocked kernel (blocks of 8 centres, accumulators in registers) forms every sum in the
+/// order of the row-by-row loop it replaced, and `basis_dot` forms θᵀψ and ‖θ‖² in the order
+/// of `dot_and_norm2`: both bit-identical, dispatched and portable, for sizes that fill the
+/// blocks and sizes that leave a partial last block and a tail of the four partial sums.
+#[test]
+fn blocked_kernel_and_fused_dot_are_bit_identical_to_the_row_by_row_loop() {
+    use rand::{Rng, SeedableRng};
+    use synctrack_nn::dot_and_norm2;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    for (n, l) in [
+        (10, 40),
+        (1, 1),
+        (3, 5),
+        (4, 16),
+        (10, 43),
+        (7, 13),
+        (2, 9),
+        (20, 200),
+    ] {
+        let nn = synctrack_nn::RbfSpec {
+            inputs: n,
+            nodes: Some(l),
+            layout: synctrack_nn::CentreLayout::halton(),
+            width: 1.5,
+            offset: None,
+            scale: None,
+        }
+        .validate()
+        .unwrap();
+        let (mut want, mut got, mut fused, mut portable) =
+            (vec![0.0; l], vec![0.0; l], vec![0.0; l], vec![0.0; l]);
+        for _ in 0..300 {
+            let spread = [0.3, 1.0, 20.0][rng.random_range(0..3)];
+            let z: Vec<f64> = (0..n)
+                .map(|_| spread * rng.random_range(-1.0..1.0))
+                .collect();
+            let theta: Vec<f64> = (0..l).map(|_| rng.random_range(-3.0..3.0)).collect();
+            nn.basis_row_by_row(&z, &mut want);
+            nn.basis(&z, &mut got);
+            let (d, m) = nn.basis_dot(&theta, &z, &mut fused);
+            let (dp, mp) = nn.basis_dot_without_dispatch(&theta, &z, &mut portable);
+            let (dw, mw) = dot_and_norm2(&theta, &want);
+            for k in 0..l {
+                let w = want[k].to_bits();
+                assert_eq!(got[k].to_bits(), w, "basis n = {n}, l = {l}, k = {k}");
+                assert_eq!(fused[k].to_bits(), w, "basis_dot n = {n}, l = {l}, k = {k}");
+                assert_eq!(
+                    portable[k].to_bits(),
+                    w,
+                    "portable n = {n}, l = {l}, k = {k}"
+                );
+            }
+            assert_eq!(
+                (d.to_bits(), m.to_bits()),
+                (dw.to_bits(), mw.to_bits()),
+                "n = {n}, l = {l}"
+            );
+            assert_eq!(
+                (dp.to_bits(), mp.to_bits()),
+                (dw.to_bits(), mw.to_bits()),
+                "n = {n}, l = {l}"
+            );
+            // and through a shared trait object (the forwarding impl of Arc)
+            let shared: Arc<dyn Approximator> = Arc::new(nn.clone());
+            assert_eq!(
+                shared.basis_dot(&theta, &z, &mut got).0.to_bits(),
+                dw.to_bits()
+            );
+        }
+    }
+}

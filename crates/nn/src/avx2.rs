@@ -1,0 +1,228 @@
+//! The basis kernel written with AVX2 intrinsics (x86-64 only, chosen at run time).
+//!
+//! The same arithmetic as the portable blocked kernel (`RbfNetwork::blocked`) and
+//! [`crate::fastexp`], operation for operation and in the same order, four lanes at a time;
+//! no fused multiply-add. So the results are bit-identical to the portable path (tested in
+//! `tests/rbf_basis.rs`), and the autovectoriser's choices no longer decide the cost.
+//!
+//! Unsafe code here is only the unaligned loads and stores of four `f64` from arrays whose
+//! length the type already fixes, and the calls into `#[target_feature(enable = "avx2")]`
+//! functions from one another.
+#![allow(unsafe_code)]
+
+use std::arch::x86_64::{
+    __m256d, _CMP_LT_OQ, _mm256_add_epi64, _mm256_add_pd, _mm256_blendv_pd, _mm256_castpd_si256,
+    _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_epi64x,
+    _mm256_set1_pd, _mm256_setzero_pd, _mm256_slli_epi64, _mm256_storeu_pd, _mm256_sub_pd,
+    _mm256_xor_pd,
+};
+
+use crate::fastexp::{LN2_HI, LN2_LO, Q, SHIFT, X_MIN};
+
+/// Centres per block: two registers of four lanes (the layout of `centres_c`).
+pub(crate) const LANES: usize = 8;
+
+#[inline(always)]
+fn load(a: &[f64; 4]) -> __m256d {
+    // SAFETY: `a` is four readable f64; the load is unaligned.
+    unsafe { _mm256_loadu_pd(a.as_ptr()) }
+}
+
+#[inline(always)]
+fn store(a: &mut [f64; 4], v: __m256d) {
+    // SAFETY: `a` is four writable f64; the store is unaligned.
+    unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) }
+}
+
+#[inline(always)]
+fn quad(s: &[f64], at: usize) -> &[f64; 4] {
+    s[at..at + 4].try_into().unwrap()
+}
+
+/// The constants of [`crate::fastexp::exp_nonpos`] as four-lane rows: read from memory,
+/// they fold into the arithmetic instructions as operands instead of being broadcast into
+/// registers again for every call (there are more constants than registers).
+static K: [[f64; 4]; 16] = {
+    let mut k = [[0.0; 4]; 16];
+    let v = [
+        std::f64::consts::LOG2_E,
+        SHIFT,
+        LN2_HI,
+        LN2_LO,
+        Q[0],
+        Q[1],
+        Q[2],
+        Q[3],
+        Q[4],
+        Q[5],
+        Q[6],
+        Q[7],
+        Q[8],
+        Q[9],
+        1.0,
+        X_MIN,
+    ];
+    let mut i = 0;
+    while i < 16 {
+        k[i] = [v[i]; 4];
+        i += 1;
+    }
+    k
+};
+
+/// Index into [`K`] of each constant.
+const LOG2E: usize = 0;
+const SH: usize = 1;
+const HI: usize = 2;
+const LO: usize = 3;
+const Q0: usize = 4;
+const ONE: usize = 14;
+const XMIN: usize = 15;
+
+/// `exp(x)` in four lanes, exactly as [`crate::fastexp::exp_nonpos`] computes it.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn exp_nonpos(x: __m256d) -> __m256d {
+    let c = |i: usize| load(&K[i]);
+    let (mul, add, sub) = (_mm256_mul_pd, _mm256_add_pd, _mm256_sub_pd);
+    let t = add(mul(x, c(LOG2E)), c(SH));
+    let n = sub(t, c(SH));
+    let r = sub(sub(x, mul(n, c(HI))), mul(n, c(LO)));
+    let r2 = mul(r, r);
+    let r4 = mul(r2, r2);
+    let p01 = add(c(Q0), mul(c(Q0 + 1), r));
+    let p23 = add(c(Q0 + 2), mul(c(Q0 + 3), r));
+    let p45 = add(c(Q0 + 4), mul(c(Q0 + 5), r));
+    let p67 = add(c(Q0 + 6), mul(c(Q0 + 7), r));
+    let p89 = add(c(Q0 + 8), mul(c(Q0 + 9), r));
+    let a = add(p01, mul(p23, r2));
+    let b = add(p45, mul(p67, r2));
+    let q = add(add(a, mul(b, r4)), mul(p89, mul(r4, r4)));
+    let p = add(add(c(ONE), r), mul(r2, q));
+    let bits = _mm256_add_epi64(_mm256_castpd_si256(t), _mm256_set1_epi64x(1023));
+    let scale = _mm256_castsi256_pd(_mm256_slli_epi64::<52>(bits));
+    let y = mul(p, scale);
+    // lanes with x < X_MIN (ordered: NaN stays y, which is NaN) become 0
+    let below = _mm256_cmp_pd::<_CMP_LT_OQ>(x, c(XMIN));
+    _mm256_blendv_pd(y, _mm256_setzero_pd(), below)
+}
+
+/// ψ into `psi` and, with `theta`, `(θᵀψ, ‖θ‖²)` in the order of [`crate::dot_and_norm2`].
+/// `zh` holds the normalised inputs `(Z_d − offset_d)/(scale_d w)`, `centres` the blocked
+/// layout (`n · LANES` values per block, `⌈l / LANES⌉` blocks).
+///
+/// Networks of up to 12 inputs run a copy of the kernel compiled for their exact input count:
+/// the loop over the inputs is unrolled and the broadcast inputs stay in registers across the
+/// blocks. Wider ones run the same kernel with a loop.
+#[target_feature(enable = "avx2")]
+pub(crate) fn blocked(
+    centres: &[f64],
+    zh: &[f64],
+    theta: Option<&[f64]>,
+    psi: &mut [f64],
+) -> (f64, f64) {
+    macro_rules! fixed {
+        ($($n:literal)*) => {
+            match zh.len() {
+                $($n => blocked_n::<$n>(centres, zh, theta, psi),)*
+                _ => blocked_n::<0>(centres, zh, theta, psi),
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8 9 10 11 12)
+}
+
+/// Squared distances of one block of [`LANES`] centres: `N` inputs broadcast in `zb`, or
+/// (`N = 0`) any number, broadcast as they are read from `zh`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn block_distances<const N: usize>(
+    block: &[f64],
+    zb: &[__m256d; N],
+    zh: &[f64],
+) -> (__m256d, __m256d) {
+    let (mut acc0, mut acc1) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+    let mut step = |zv: __m256d, row: &[f64]| {
+        let e0 = _mm256_sub_pd(zv, load(quad(row, 0)));
+        let e1 = _mm256_sub_pd(zv, load(quad(row, 4)));
+        acc0 = _mm256_add_pd(acc0, _mm256_mul_pd(e0, e0));
+        acc1 = _mm256_add_pd(acc1, _mm256_mul_pd(e1, e1));
+    };
+    if N == 0 {
+        for (&zd, row) in zh.iter().zip(block.chunks_exact(LANES)) {
+            step(_mm256_set1_pd(zd), row);
+        }
+    } else {
+        assert!(block.len() == N * LANES);
+        for d in 0..N {
+            step(zb[d], &block[d * LANES..d * LANES + LANES]);
+        }
+    }
+    (acc0, acc1)
+}
+
+/// [`blocked`] for `N` inputs (`N = 0`: any number).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn blocked_n<const N: usize>(
+    centres: &[f64],
+    zh: &[f64],
+    theta: Option<&[f64]>,
+    psi: &mut [f64],
+) -> (f64, f64) {
+    let (n, l) = (zh.len(), psi.len());
+    let mut zb = [_mm256_setzero_pd(); N];
+    for d in 0..N {
+        zb[d] = _mm256_set1_pd(zh[d]);
+    }
+    let neg = _mm256_set1_pd(-0.0);
+    let (mut dot, mut nrm) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+    let mut tail = [0.0f64; LANES];
+    for (q, block) in centres.chunks_exact(n * LANES).enumerate() {
+        let (acc0, acc1) = block_distances::<N>(block, &zb, zh);
+        let p0 = exp_nonpos(_mm256_xor_pd(acc0, neg));
+        let p1 = exp_nonpos(_mm256_xor_pd(acc1, neg));
+        let base = q * LANES;
+        if base + LANES <= l {
+            let out: &mut [f64; LANES] = (&mut psi[base..base + LANES]).try_into().unwrap();
+            let (lo, hi) = out.split_at_mut(4);
+            store(lo.try_into().unwrap(), p0);
+            store(hi.try_into().unwrap(), p1);
+            if let Some(theta) = theta {
+                let t0 = load(quad(theta, base));
+                let t1 = load(quad(theta, base + 4));
+                dot = _mm256_add_pd(dot, _mm256_mul_pd(t0, p0));
+                nrm = _mm256_add_pd(nrm, _mm256_mul_pd(t0, t0));
+                dot = _mm256_add_pd(dot, _mm256_mul_pd(t1, p1));
+                nrm = _mm256_add_pd(nrm, _mm256_mul_pd(t1, t1));
+            }
+        } else {
+            let (lo, hi) = tail.split_at_mut(4);
+            store(lo.try_into().unwrap(), p0);
+            store(hi.try_into().unwrap(), p1);
+            let valid = l - base;
+            psi[base..].copy_from_slice(&tail[..valid]);
+            if let Some(theta) = theta
+                && valid >= 4
+            {
+                let t0 = load(quad(theta, base));
+                dot = _mm256_add_pd(dot, _mm256_mul_pd(t0, p0));
+                nrm = _mm256_add_pd(nrm, _mm256_mul_pd(t0, t0));
+            }
+        }
+    }
+    let Some(theta) = theta else {
+        return (0.0, 0.0);
+    };
+    let (mut dv, mut nv) = ([0.0f64; 4], [0.0f64; 4]);
+    store(&mut dv, dot);
+    store(&mut nv, nrm);
+    let mut d = (dv[0] + dv[1]) + (dv[2] + dv[3]);
+    let mut m = (nv[0] + nv[1]) + (nv[2] + nv[3]);
+    let rest = l - l % 4;
+    for (t, p) in theta[rest..].iter().zip(&psi[rest..]) {
+        d += t * p;
+        m += t * t;
+    }
+    (d, m)
+}

@@ -48,6 +48,17 @@ pub trait Plant: Send + Sync {
     /// Sign of g(x) over the operating envelope: `+1.0` or `-1.0`.
     fn control_direction(&self) -> f64;
 
+    /// The output derivatives into `out` (as [`Plant::output_derivatives`]) and `(b, g)` (as
+    /// [`Plant::normal_form`]) at the same `x`, in one call: what the runner measures for
+    /// every agent at every sample. The default makes the two calls; a plant whose two share
+    /// work overrides it (the X-Cell 50 evaluates its square root and `sin` once). An
+    /// override must give the same values as the two calls.
+    #[inline]
+    fn output_derivatives_and_normal_form(&self, x: &[f64], out: &mut [f64]) -> (f64, f64) {
+        self.output_derivatives(x, out);
+        self.normal_form(x)
+    }
+
     /// Allocating convenience for [`Plant::rhs`].
     fn rhs_vec(&self, x: &[f64], v: f64) -> Vec<f64> {
         let mut dx = vec![0.0; self.state_dim()];

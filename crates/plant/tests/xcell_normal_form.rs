@@ -106,3 +106,27 @@ fn paper_bracket_claim_c_prime_in_1_4e_3_to_1_5e_3_does_not_hold() {
     let max = grid.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     assert!(min < 0.0 && max > 1.2e-2, "range [{min}, {max}]");
 }
+
+/// The runner's one-call measurement (terms evaluated once) gives exactly what the two
+/// separate calls give, bit for bit, over the envelope samples and at the trim.
+#[test]
+fn one_call_measurement_is_bit_identical_to_the_two_calls() {
+    let heli = XCell50::nominal().unwrap();
+    let mut states: Vec<[f64; 5]> = envelope_samples(500, 7)
+        .into_iter()
+        .map(|(x, _)| x)
+        .collect();
+    states.push(heli.trim().state);
+    for x in &states {
+        let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+        heli.output_derivatives(x, &mut a);
+        let (b0, g0) = heli.normal_form(x);
+        let (b1, g1) = heli.output_derivatives_and_normal_form(x, &mut b);
+        assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "x = {x:?}");
+        assert_eq!(
+            (b0.to_bits(), g0.to_bits()),
+            (b1.to_bits(), g1.to_bits()),
+            "x = {x:?}"
+        );
+    }
+}

@@ -458,8 +458,7 @@ fn measure<P: Plant>(
     row: &mut [f64],
     eta: &mut [f64],
 ) -> f64 {
-    plant.output_derivatives(x, &mut row[..rho]);
-    let (b, g) = plant.normal_form(x);
+    let (b, g) = plant.output_derivatives_and_normal_form(x, &mut row[..rho]);
     row[rho] = b + g * u_prev;
     plant.internal_state(x, eta);
     row[0]

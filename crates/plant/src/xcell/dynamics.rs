@@ -58,8 +58,13 @@ impl XCell50 {
     /// `(b(x), g(x))` from the closed-form derivative of y''' (model.md).
     #[inline]
     pub(crate) fn normal_form_at(&self, x: &[f64]) -> (f64, f64) {
+        self.normal_form_with(x, &self.terms(x))
+    }
+
+    /// `(b, g)` from the terms at `x` (shared with the output derivatives).
+    #[inline]
+    fn normal_form_with(&self, x: &[f64], t: &Terms) -> (f64, f64) {
         let a = &self.a;
-        let t = self.terms(x);
         let (z2, z3, z4, z5) = (x[1], x[2], x[3], x[4]);
         let cpp = self.quarter_a6_sq / (t.s * t.s * t.s);
         let f3_dot =
@@ -145,6 +150,16 @@ impl Plant for XCell50 {
     #[inline]
     fn normal_form(&self, x: &[f64]) -> (f64, f64) {
         self.normal_form_at(x)
+    }
+    /// The terms (one square root, one `sin`) evaluated once for both.
+    #[inline]
+    fn output_derivatives_and_normal_form(&self, x: &[f64], out: &mut [f64]) -> (f64, f64) {
+        let t = self.terms(x);
+        out[0] = x[0];
+        out[1] = x[1];
+        out[2] = t.f2;
+        out[3] = t.y3;
+        self.normal_form_with(x, &t)
     }
     #[inline]
     fn internal_state(&self, x: &[f64], eta: &mut [f64]) {

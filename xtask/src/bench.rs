@@ -10,8 +10,11 @@
 //!   threads give byte-identical outputs;
 //! - the bare cost of the basis evaluation plus the θ̂ update from the criterion bench
 //!   `rbf_basis/n10_l40_basis_and_theta_update` (its `estimates.json`), and the ratio;
-//! - the same paper algorithm in plain numpy (`xtask/peer/paper_numpy.py`), when numpy is
-//!   installed.
+//! - the same paper algorithm in plain numpy (`xtask/peer/paper_numpy.py`) and in numba
+//!   (`xtask/peer/paper_numba.py`, JIT excluded), each when installed, with the speed-ups of the
+//!   whole synctrack process over them;
+//! - the instructions per agent-step of the whole paper process, counted by
+//!   `valgrind --tool=callgrind` (stable on a loaded machine), when valgrind is installed.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -120,10 +123,11 @@ fn criterion_median_ns(root: &Path, id: &str) -> Option<f64> {
     v["median"]["point_estimate"].as_f64()
 }
 
-/// Run the numpy peer; `None` when python3 or numpy is missing.
-fn numpy_peer(root: &Path, horizon: f64) -> Option<f64> {
+/// Run a python peer (`xtask/peer/NAME`) and read its `wall_s=` line; `None` when python3 or
+/// the peer's module (numpy, numba) is missing or the peer fails.
+fn python_peer(root: &Path, name: &str, horizon: f64) -> Option<f64> {
     let out = Command::new("python3")
-        .arg(root.join("xtask/peer/paper_numpy.py"))
+        .arg(root.join("xtask/peer").join(name))
         .arg("--horizon")
         .arg(horizon.to_string())
         .output()
@@ -140,6 +144,37 @@ fn numpy_peer(root: &Path, horizon: f64) -> Option<f64> {
     text.split_whitespace()
         .find_map(|w| w.strip_prefix("wall_s="))
         .and_then(|w| w.parse().ok())
+}
+
+/// Instructions of the whole `synctrack run` of `scenario` under
+/// `valgrind --tool=callgrind`; `None` when valgrind is missing or fails.
+fn callgrind_instructions(bin: &Path, scenario: &Value, dir: &Path) -> Result<Option<u64>> {
+    if dir.exists() {
+        std::fs::remove_dir_all(dir)?;
+    }
+    let file = dir.with_extension("json");
+    write_json(&file, scenario)?;
+    let cg_out = dir.with_extension("callgrind");
+    let out = match Command::new("valgrind")
+        .arg("--tool=callgrind")
+        .arg(format!("--callgrind-out-file={}", cg_out.display()))
+        .arg(bin)
+        .arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir)
+        .arg("--quiet")
+        .output()
+    {
+        Ok(o) if o.status.success() => o,
+        _ => return Ok(None),
+    };
+    // "==PID== Collected : N" is callgrind's total of the event it counts (Ir)
+    let text = String::from_utf8_lossy(&out.stderr);
+    Ok(text.lines().find_map(|l| {
+        l.split_once("Collected :")
+            .and_then(|(_, n)| n.trim().replace(',', "").parse().ok())
+    }))
 }
 
 /// Run the task.
@@ -287,27 +322,49 @@ pub fn bench(opts: &Options) -> Result<()> {
         }
     }
 
-    // 4. The numpy peer.
+    // 4. The peers: the same algorithm in plain numpy and in numba (JIT excluded).
     let peer_h = if opts.quick { 2.0 } else { horizon };
-    match numpy_peer(&root, peer_h) {
-        Some(w) => {
-            let ours = paper_wall * peer_h / horizon;
+    let ours = paper_wall * peer_h / horizon;
+    let scaled = if opts.quick { ", scaled" } else { "" };
+    for (label, file, module) in [
+        ("plain numpy", "paper_numpy.py", "numpy"),
+        ("numba (JIT excluded)", "paper_numba.py", "numba"),
+    ] {
+        match python_peer(&root, file, peer_h) {
+            Some(w) => {
+                let _ = writeln!(
+                    table,
+                    "| {label} peer, same algorithm, {peer_h} s | {w:.3} s ({:.1}× real time) |",
+                    peer_h / w
+                );
+                let _ = writeln!(
+                    table,
+                    "| synctrack / {module} speed-up (whole process{scaled}) | {:.1}× |",
+                    w / ours
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    notes,
+                    "- {module} peer skipped: python3 with {module} not available (or `xtask/peer/{file}` failed)"
+                );
+            }
+        }
+    }
+
+    // 5. Instructions per agent-step of the whole paper process (callgrind).
+    match callgrind_instructions(&bin, &paper, &out.join("paper-callgrind"))? {
+        Some(ir) => {
             let _ = writeln!(
                 table,
-                "| plain numpy peer, same algorithm, {peer_h} s | {w:.2} s ({:.1}× real time) |",
-                peer_h / w
-            );
-            let _ = writeln!(
-                table,
-                "| synctrack / numpy speed-up (whole process{}) | {:.0}× |",
-                if opts.quick { ", scaled" } else { "" },
-                w / ours
+                "| paper scenario, whole process, instructions (callgrind) | {ir} ({:.0} per agent-step, {paper_steps} agent-steps) |",
+                ir as f64 / paper_steps
             );
         }
         None => {
             let _ = writeln!(
                 notes,
-                "- numpy peer skipped: python3 with numpy not available"
+                "- callgrind row skipped: valgrind not available (or it failed)"
             );
         }
     }

@@ -37,7 +37,8 @@ enum Task {
         cli_profile: String,
     },
     /// The performance table of docs/performance.md: paper wall time, per-agent-step cost
-    /// against N, 2-thread efficiency, bare basis cost (criterion), numpy peer.
+    /// against N, 2-thread efficiency, bare basis cost (criterion), numpy and numba peers,
+    /// instructions per agent-step (callgrind).
     Bench {
         /// Scratch folder for the runs and bench.md.
         #[arg(long, default_value = "target/bench")]

@@ -15,7 +15,13 @@ use crate::{Approximator, NnError};
 /// (`n` contiguous rows of `l`). [`Approximator::basis`] then runs, for each input `d`,
 /// one straight loop over all centres, `acc_k += (ẑ_d − c_kd / w)²` with
 /// `ẑ_d = (Z_d − offset_d) / (scale_d w)` computed once, and finishes with a vectorised
-/// `exp(−acc_k)`. No allocation, no branches in the inner loops.
+/// `exp(−acc_k)`. No allocation, no branches in the inner loops. That row-by-row loop is now
+/// the path for networks of more than 64 inputs and the reference of the tests. The hot path is
+/// a third copy of the centres, in blocks of 8 (`centres_c`). For each block the
+/// distances accumulate in registers over the inputs, then `exp`, then (for
+/// [`Approximator::basis_dot`]) the block's share of θᵀψ and ‖θ‖². With AVX2 this runs in
+/// intrinsics, chosen at run time. The sums are formed in the same order, so every path is
+/// bit-identical (tested).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RbfNetwork {
     inputs: usize,

@@ -39,7 +39,10 @@ fn check(period: f64, samples_after: u64) -> Value {
         c["max_abs_u"].as_f64().unwrap(),
         c["max_abs_u_after"].as_f64().unwrap(),
     );
-    assert!(u_after <= u && u_after > 0.0, "max |u| {u}, after 0.5 s {u_after}");
+    assert!(
+        u_after <= u && u_after > 0.0,
+        "max |u| {u}, after 0.5 s {u_after}"
+    );
     c
 }
 

@@ -32,7 +32,7 @@ enum Task {
         #[arg(long)]
         quick: bool,
         /// Cargo profile the `synctrack` binary is built with. `dev` (dependencies at
-        /// opt-level 3) shares the build cargo made for xtask, so a cold start compiles the
+        /// opt-level 2) shares the build cargo made for xtask, so a cold start compiles the
         /// dependency tree once; its floats are the release build's, bit for bit.
         #[arg(long, default_value = "dev")]
         cli_profile: String,

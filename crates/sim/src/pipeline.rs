@@ -362,7 +362,7 @@ impl InputDisturbance for PerAgent<'_> {
 pub struct RunOutcome {
     /// The recorded samples.
     pub trace: Trace,
-    /// Statistics over all followers at the recorded instants.
+    /// Statistics over all followers at every control sample (the record decimation is for the trace only).
     pub metrics: Metrics,
     /// Counts.
     pub stats: RunStats,

@@ -21,43 +21,8 @@ import time
 import numpy as np
 from numba import njit
 
-from paper_setup import (  # noqa: E402 (the constants of docs/paper-scenario.md)
-    A0,
-    A1,
-    A10,
-    A11,
-    A12,
-    A13,
-    A14,
-    A2,
-    A3,
-    A4,
-    A5,
-    A6,
-    A7,
-    A8,
-    A9,
-    ADJ,
-    A_TH,
-    CENTRES,
-    G1,
-    G2,
-    K,
-    K1,
-    LAM,
-    L_NODES,
-    N,
-    N_IN,
-    OFFSET,
-    S1,
-    S2,
-    SCALE,
-    SIGN_G,
-    T,
-    UMAX,
-    WIDTH,
-    ZETA0,
-)
+# the constants of docs/paper-scenario.md, shared with the other peer
+from paper_setup import *  # noqa: F401,F403
 
 
 

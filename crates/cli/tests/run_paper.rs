@@ -90,7 +90,9 @@ fn the_paper_team_tracks_within_millimetres_without_saturating() {
         summary["internal"]["max"].as_f64().unwrap(),
     );
     assert!(lo > 94.3567 && hi < 96.3567, "{lo} {hi}");
-    // The summary agrees with the trace it was computed from (same instants, all agents).
+    // The summary counts every control sample, the trace every 10th: the trace's largest
+    // error is a lower bound of the summary's, and close to it (the error changes little in
+    // 10 ms once it tracks).
     let mut from_trace: f64 = 0.0;
     for row in rows.iter().filter(|r| r[0] >= 5.0) {
         for i in 1..=6 {
@@ -98,7 +100,7 @@ fn the_paper_team_tracks_within_millimetres_without_saturating() {
         }
     }
     assert!(
-        (from_trace - max_err).abs() <= 1e-15 * max_err.max(1.0) + 1e-15,
+        from_trace <= max_err && max_err - from_trace < 1e-3 * max_err,
         "{from_trace} vs {max_err}"
     );
     for key in ["followers", "t_final"] {

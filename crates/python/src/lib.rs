@@ -33,22 +33,11 @@ use synctrack_sim::scenario::{Registry, Scenario};
 use synctrack_sim::sweep::SimExecutor;
 use synctrack_sweep::{
     Observer, Plan, RESULTS_FILE, RunOptions, RunRecord, Shard, Sweep, SweepError, SweepSpec,
-    run_sweep,
+    panic_text, run_sweep,
 };
 
 /// How often the waiting thread looks for a Ctrl-C (and reports sweep progress).
 const POLL: Duration = Duration::from_millis(50);
-
-/// The text of a caught panic.
-fn panic_text(panic: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = panic.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = panic.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "(no message)".into()
-    }
-}
 
 fn panic_error(panic: &(dyn std::any::Any + Send)) -> PyErr {
     PyRuntimeError::new_err(format!(

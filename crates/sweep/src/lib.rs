@@ -61,7 +61,9 @@ pub use error::SweepError;
 pub use manifest::{MANIFEST_FILE, MANIFEST_FORMAT, Manifest, ManifestRun};
 pub use merge::{MergeReport, merge};
 pub use results::{RESULTS_FILE, RunRecord, read_results};
-pub use run::{Executor, Observer, Plan, RunFailure, RunOptions, Silent, SweepOutcome, run_sweep};
+pub use run::{
+    Executor, Observer, Plan, RunFailure, RunOptions, Silent, SweepOutcome, panic_text, run_sweep,
+};
 pub use shard::Shard;
 pub use spec::{AxisSpec, Base, DrawSpec, ReplicatesSpec, Scale, SweepSpec};
 pub use sweep::{MAX_RUNS, RunSpec, Sweep};

@@ -314,7 +314,7 @@ fn execute(sweep: &Sweep, executor: &dyn Executor, run: &RunSpec) -> Result<RunR
         catch_unwind(AssertUnwindSafe(|| executor.run(&scenario))).unwrap_or_else(|panic| {
             Err(RunFailure::failed(format!(
                 "the run panicked: {}",
-                panic_text(&panic)
+                panic_text(&*panic)
             )))
         });
     let wall_s = start.elapsed().as_secs_f64();
@@ -344,7 +344,9 @@ fn execute(sweep: &Sweep, executor: &dyn Executor, run: &RunSpec) -> Result<RunR
     })
 }
 
-fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
+/// The message of a caught panic (`&str` or `String` payloads; anything else is
+/// "(no message)"). Shared with the Python bindings, which also catch panics.
+pub fn panic_text(panic: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = panic.downcast_ref::<&str>() {
         (*s).to_owned()
     } else if let Some(s) = panic.downcast_ref::<String>() {

@@ -13,7 +13,6 @@ crates. The JIT is excluded from the timing: the simulation is compiled and run 
 
 Usage: paper_numba.py [--horizon SECONDS] [--trace trace.csv]
 """
-import argparse
 import math
 import sys
 import time
@@ -200,21 +199,8 @@ def run(horizon):
     return out[:rows]
 
 
-def write_trace(out, path):
-    cols = ["t", "y_d"]
-    for i in range(1, N + 1):
-        cols += [f"y_{i}", f"u_{i}", f"s_{i}", f"theta_norm_{i}", f"phi_hat_{i}", f"eta_{i}"]
-    with open(path, "w") as fh:
-        fh.write(",".join(cols) + "\n")
-        for r in out:
-            fh.write(",".join(repr(float(v)) for v in r) + "\n")
-
-
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--horizon", type=float, default=40.0)
-    ap.add_argument("--trace")
-    args = ap.parse_args()
+    args = parse_args(__doc__)
     jit_start = time.perf_counter()
     run(0.01)  # compile (excluded from the timing)
     jit = time.perf_counter() - jit_start

@@ -11,7 +11,6 @@ purposes:
 
 Usage: paper_numpy.py [--horizon SECONDS] [--trace trace.csv]
 """
-import argparse
 import math
 import sys
 import time
@@ -111,29 +110,22 @@ def simulate(horizon, record_every=10):
     return rows
 
 
-def write_trace(rows, path):
-    cols = ["t", "y_d"]
-    for i in range(1, N + 1):
-        cols += [f"y_{i}", f"u_{i}", f"s_{i}", f"theta_norm_{i}", f"phi_hat_{i}", f"eta_{i}"]
-    with open(path, "w") as fh:
-        fh.write(",".join(cols) + "\n")
-        for t, yd, y, u, s, th, ph, eta in rows:
-            vals = [t, yd]
-            for i in range(N):
-                vals += [y[i], u[i], s[i], th[i], ph[i], eta[i]]
-            fh.write(",".join(repr(float(v)) for v in vals) + "\n")
+def flat(row):
+    """One trace row: t, y_d, then per follower y, u, s, ‖θ̂‖, φ̂, η."""
+    t, yd, y, u, s, th, ph, eta = row
+    vals = [t, yd]
+    for i in range(N):
+        vals += [y[i], u[i], s[i], th[i], ph[i], eta[i]]
+    return vals
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--horizon", type=float, default=40.0)
-    ap.add_argument("--trace")
-    args = ap.parse_args()
+    args = parse_args(__doc__)
     start = time.perf_counter()
     rows = simulate(args.horizon)
     wall = time.perf_counter() - start
     if args.trace:
-        write_trace(rows, args.trace)
+        write_trace((flat(r) for r in rows), args.trace)
     errs = np.array([np.abs(r[2] - r[1]) for r in rows if r[0] >= 5.0])
     print(f"wall_s={wall:.3f} realtime_factor={args.horizon / wall:.2f} "
           f"max_abs_error_after_5s={errs.max() if errs.size else float('nan'):.3e}", file=sys.stderr)

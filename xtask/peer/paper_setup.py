@@ -3,6 +3,7 @@
 Python and numpy, so `from paper_setup import ...` works in both (numba reads module globals
 as compile-time constants).
 """
+import argparse
 import math
 
 import numpy as np
@@ -44,3 +45,23 @@ ADJ = np.zeros((N + 1, N + 1))
 for j, i in EDGES:
     ADJ[i, j] = 1.0
 ADJ[1:] /= ADJ[1:].sum(axis=1, keepdims=True)
+
+
+def parse_args(doc):
+    """The peers' command line: `--horizon SECONDS` (default 40) and `--trace FILE`."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    ap.add_argument("--horizon", type=float, default=40.0)
+    ap.add_argument("--trace")
+    return ap.parse_args()
+
+
+def write_trace(rows, path):
+    """Write `rows` (each t, y_d, then per follower y, u, s, ‖θ̂‖, φ̂, η) with the columns of
+    `synctrack run`'s trace.csv, floats in round-trip form, for compare_traces.py."""
+    cols = ["t", "y_d"]
+    for i in range(1, N + 1):
+        cols += [f"y_{i}", f"u_{i}", f"s_{i}", f"theta_norm_{i}", f"phi_hat_{i}", f"eta_{i}"]
+    with open(path, "w") as fh:
+        fh.write(",".join(cols) + "\n")
+        for r in rows:
+            fh.write(",".join(repr(float(v)) for v in r) + "\n")

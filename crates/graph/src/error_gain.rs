@@ -8,8 +8,7 @@
 //! max_i |s_i| ≤ 1 every |ξ̃_i| is largest at s = 1: (L_ff⁻¹ 1)_i is the exact worst-case gain
 //! of follower i, and ‖L_ff⁻¹ 1‖₂ the exact worst case of ‖ξ̃‖₂, which can exceed N λ_max.
 
-use faer::Mat;
-use faer::linalg::solvers::Solve;
+use nalgebra::DMatrix;
 
 use crate::Graph;
 
@@ -76,9 +75,9 @@ pub fn error_gain(graph: &Graph, dense_limit: usize) -> Option<ErrorGain> {
     }
     let lambda_max = graph.certificate().inv_l_spectral_radius?;
     let l = graph.laplacian_dense();
-    let lff = Mat::from_fn(n, n, |r, c| l[(r + 1, c + 1)]);
-    let mut inv = Mat::<f64>::identity(n, n);
-    lff.partial_piv_lu().solve_in_place(inv.as_mut());
+    let lff = DMatrix::from_fn(n, n, |r, c| l[(r + 1, c + 1)]);
+    let mut inv = DMatrix::<f64>::identity(n, n);
+    crate::dense::lu_solve_in_place(lff, &mut inv);
     let inverse: Vec<f64> = (0..n)
         .flat_map(|r| (0..n).map(move |c| (r, c)))
         .map(|(r, c)| inv[(r, c)])

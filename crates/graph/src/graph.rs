@@ -1,6 +1,6 @@
 //! The validated graph and its row-normalised adjacency in compressed sparse rows.
 
-use faer::Mat;
+use nalgebra::DMatrix;
 
 use crate::GraphError;
 use crate::error::MAX_FOLLOWERS;
@@ -187,9 +187,9 @@ impl Graph {
 
     /// Dense row-normalised adjacency A of the extended graph, `(N+1) x (N+1)`, row 0 zero.
     /// O(N²) memory: for analysis of small graphs.
-    pub fn adjacency_dense(&self) -> Mat<f64> {
+    pub fn adjacency_dense(&self) -> DMatrix<f64> {
         let n = self.nodes();
-        let mut a = Mat::<f64>::zeros(n, n);
+        let mut a = DMatrix::<f64>::zeros(n, n);
         for i in 0..n {
             for (j, w) in self.neighbours.iter(i) {
                 a[(i, j)] = w;
@@ -199,10 +199,9 @@ impl Graph {
     }
 
     /// Dense `L = I - A` of the extended graph, `(N+1) x (N+1)`. O(N²) memory.
-    pub fn laplacian_dense(&self) -> Mat<f64> {
+    pub fn laplacian_dense(&self) -> DMatrix<f64> {
         let n = self.nodes();
-        let a = self.adjacency_dense();
-        Mat::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.0 } - a[(i, j)])
+        DMatrix::<f64>::identity(n, n) - self.adjacency_dense()
     }
 }
 

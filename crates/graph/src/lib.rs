@@ -15,15 +15,16 @@
 //!   graph (row 0 zero) and `L = I - A`. [`Graph::neighbours`] gives A in compressed sparse
 //!   rows ([`Neighbours`]: per follower the neighbour ids `j`, 0 = leader, and the weights
 //!   `a_ij`), which is what the simulator uses; [`Graph::adjacency_dense`] and
-//!   [`Graph::laplacian_dense`] give faer matrices for analysis.
+//!   [`Graph::laplacian_dense`] give nalgebra matrices for analysis.
 //! - **Structure, exact, O(N + E)**: [`Graph::reachability`] (breadth-first search from the
 //!   leader, listing unreachable followers) and, inside the certificate, weak chained
 //!   diagonal dominance and the strongly connected components.
 //! - **The certificate** ([`Certificate`], [`certify`], [`Graph::certificate`]): spanning
 //!   tree, sub-stochastic A, nonsingular M-matrix L, ρ(A), min Re λ(L), the symmetric part's
-//!   smallest eigenvalue, ‖L⁻¹‖₂ and ‖L⁻¹‖∞. Spectra use faer, block by block over the strongly
-//!   connected components where possible; fields that need the whole dense matrix are `null`
-//!   above [`DEFAULT_DENSE_LIMIT`] nodes. `docs/theory.md` says which reading of Theorem 1
+//!   smallest eigenvalue, ‖L⁻¹‖₂ and ‖L⁻¹‖∞. Spectra are computed block by block over the
+//!   strongly connected components where possible, with nalgebra's solvers (faer's with the
+//!   `faer` feature, faster for dense work on hundreds to thousands of nodes); fields that
+//!   need the whole dense matrix are `null` above [`DEFAULT_DENSE_LIMIT`] nodes. `docs/theory.md` says which reading of Theorem 1
 //!   holds (nonsingular M-matrix: yes; `xᵀLx > 0`: no).
 //! - **The error gain** ([`error_gain`], [`ErrorGain`]): the follower block of L⁻¹, the
 //!   exact worst-case gains from the filtered errors s to ξ̃ = L⁻¹s, and Lemma 2's bound
@@ -54,6 +55,7 @@
 #![warn(missing_docs)]
 
 mod certificate;
+mod dense;
 mod error;
 mod error_gain;
 pub mod generate;

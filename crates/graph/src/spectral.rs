@@ -1,4 +1,4 @@
-//! Spectral work with faer, block by block where the structure allows it.
+//! Spectral work, block by block where the structure allows it (the solvers: [`crate::dense`]).
 //!
 //! In dependency order of the strongly connected components A is block lower triangular.
 //! So the eigenvalues of A are those of its diagonal blocks, a component of one node (no
@@ -10,10 +10,12 @@
 //! The singular values of L and the eigenvalues of its symmetric part do not decompose this
 //! way; they need the whole dense matrix and so are computed only up to the dense limit.
 
-use faer::linalg::solvers::Solve;
-use faer::{Mat, Side};
+use nalgebra::DMatrix;
 
-pub use faer::complex::Complex;
+/// A complex number (`num_complex::Complex`, as nalgebra and faer both use it).
+pub use nalgebra::Complex;
+
+use crate::dense;
 
 use crate::structure::Components;
 use crate::{Graph, Neighbours};
@@ -59,9 +61,9 @@ impl BlockIndex {
     }
 
     /// Dense diagonal block A_CC of component `c` with members `members`.
-    fn block(&self, nb: &Neighbours, c: usize, members: &[usize]) -> Mat<f64> {
+    fn block(&self, nb: &Neighbours, c: usize, members: &[usize]) -> DMatrix<f64> {
         let m = members.len();
-        let mut a = Mat::<f64>::zeros(m, m);
+        let mut a = DMatrix::<f64>::zeros(m, m);
         for (r, &i) in members.iter().enumerate() {
             for (j, w) in nb.iter(i) {
                 if self.comp_of[j] == c {
@@ -86,7 +88,7 @@ pub(crate) fn eigenvalues_a(
             out.push(Complex::new(0.0, 0.0));
             continue;
         }
-        out.extend(index.block(nb, c, members).eigenvalues().ok()?);
+        out.extend(dense::eigenvalues(index.block(nb, c, members))?);
     }
     Some(out)
 }
@@ -101,8 +103,8 @@ pub(crate) fn solve_ones(nb: &Neighbours, comps: &Components, index: &BlockIndex
         }
         let m = members.len();
         let a = index.block(nb, c, members);
-        let l = Mat::from_fn(m, m, |r, s| if r == s { 1.0 } else { 0.0 } - a[(r, s)]);
-        let mut rhs = Mat::from_fn(m, 1, |r, _| {
+        let l = DMatrix::from_fn(m, m, |r, s| if r == s { 1.0 } else { 0.0 } - a[(r, s)]);
+        let mut rhs = DMatrix::from_fn(m, 1, |r, _| {
             let i = members[r];
             1.0 + nb
                 .iter(i)
@@ -110,7 +112,7 @@ pub(crate) fn solve_ones(nb: &Neighbours, comps: &Components, index: &BlockIndex
                 .map(|(j, a)| a * x[j])
                 .sum::<f64>()
         });
-        l.partial_piv_lu().solve_in_place(rhs.as_mut());
+        dense::lu_solve_in_place(l, &mut rhs);
         for (r, &i) in members.iter().enumerate() {
             x[i] = rhs[(r, 0)];
         }
@@ -123,10 +125,10 @@ pub(crate) fn solve_ones(nb: &Neighbours, comps: &Components, index: &BlockIndex
 pub(crate) fn dense_extremes(graph: &Graph) -> Option<(f64, f64)> {
     let l = graph.laplacian_dense();
     let n = l.nrows();
-    let sym = Mat::from_fn(n, n, |i, j| 0.5 * (l[(i, j)] + l[(j, i)]));
-    let eig = sym.self_adjoint_eigenvalues(Side::Lower).ok()?;
-    let sv = l.singular_values().ok()?;
-    Some((*eig.first()?, *sv.last()?))
+    let sym = DMatrix::from_fn(n, n, |i, j| 0.5 * (l[(i, j)] + l[(j, i)]));
+    let eig = dense::symmetric_min_eigenvalue(sym)?;
+    let sv = dense::min_singular_value(l)?;
+    Some((eig, sv))
 }
 
 /// Every eigenvalue of the extended `L = I - A` (N + 1 values, unordered), computed block

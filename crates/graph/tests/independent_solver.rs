@@ -1,6 +1,6 @@
-//! The certificate's spectral fields (faer, block by block) agree with nalgebra's dense
-//! solvers (LU, symmetric eigen, SVD, and a Perron–Frobenius bisection for the spectral
-//! radii) applied to L built straight from the edge list, to 1e-6, on random graphs the
+//! The certificate's spectral fields (block by block, with either backend of `src/dense.rs`)
+//! agree with nalgebra's dense solvers (LU, symmetric eigen, SVD, and a Perron–Frobenius
+//! bisection for the spectral radii) applied to L built straight from the edge list, to 1e-6, on random graphs the
 //! code has not seen (random digraphs with cycles and random weights).
 
 mod common;

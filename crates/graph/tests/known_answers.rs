@@ -136,8 +136,8 @@ fn paper_graph_inverse_has_unit_eigenvalues_but_norm_3_83() {
     let g = Graph::from_json_str(PAPER).unwrap();
     let l = laplacian(&g);
     assert!((&l * &inv_hand - DMatrix::<f64>::identity(7, 7)).amax() < 1e-15);
-    let faer_l = g.laplacian_dense();
-    assert!((0..7).all(|i| (0..7).all(|j| faer_l[(i, j)] == l[(i, j)])));
+    let dense = g.laplacian_dense();
+    assert!((0..7).all(|i| (0..7).all(|j| dense[(i, j)] == l[(i, j)])));
 
     let c = g.certificate();
     assert!(c.spanning_tree && c.sub_stochastic && c.m_matrix && c.nonsingular && c.acyclic);

@@ -79,7 +79,7 @@ proptest! {
         prop_assert_eq!(&c.unreachable, &cg.closed_ids());
         prop_assert!(!c.m_matrix && !c.nonsingular);
         prop_assert!(c.inv_l_norm2.is_none() && c.inv_l_norm_inf.is_none());
-        // the spectra agree: σ_min(L) = 0 (nalgebra), ρ(A) = 1 and min Re λ(L) = 0 (faer)
+        // the spectra agree: σ_min(L) = 0 (nalgebra), ρ(A) = 1 and min Re λ(L) = 0 (the certificate)
         let l = laplacian(&g);
         prop_assert!(sigma_min(&l) <= 1e-9, "sigma_min = {}", sigma_min(&l));
         prop_assert!((c.spectral_radius_a.unwrap() - 1.0).abs() <= 1e-9);

@@ -88,6 +88,56 @@ pub trait Plant: Send + Sync {
     }
 }
 
+/// A shared plant is a plant: a team of identical airframes can hold one copy behind an `Arc`
+/// per follower, so that the runner reads one set of parameters for all of them instead of
+/// one copy per follower (at N = 10⁵ that copy was about 4.5 cache misses per agent-step,
+/// docs/performance.md). Every method forwards.
+impl<P: Plant + ?Sized> Plant for std::sync::Arc<P> {
+    #[inline]
+    fn state_dim(&self) -> usize {
+        (**self).state_dim()
+    }
+    #[inline]
+    fn relative_degree(&self) -> usize {
+        (**self).relative_degree()
+    }
+    #[inline]
+    fn internal_dim(&self) -> usize {
+        (**self).internal_dim()
+    }
+    #[inline]
+    fn rhs(&self, x: &[f64], v: f64, dx: &mut [f64]) {
+        (**self).rhs(x, v, dx);
+    }
+    #[inline]
+    fn output_derivatives(&self, x: &[f64], out: &mut [f64]) {
+        (**self).output_derivatives(x, out);
+    }
+    #[inline]
+    fn normal_form(&self, x: &[f64]) -> (f64, f64) {
+        (**self).normal_form(x)
+    }
+    #[inline]
+    fn internal_state(&self, x: &[f64], eta: &mut [f64]) {
+        (**self).internal_state(x, eta);
+    }
+    #[inline]
+    fn control_direction(&self) -> f64 {
+        (**self).control_direction()
+    }
+    #[inline]
+    fn output_derivatives_and_normal_form(&self, x: &[f64], out: &mut [f64]) -> (f64, f64) {
+        (**self).output_derivatives_and_normal_form(x, out)
+    }
+    #[inline]
+    fn envelope_violation(&self, x: &[f64]) -> Option<EnvelopeViolation> {
+        (**self).envelope_violation(x)
+    }
+    fn state_label(&self, index: usize) -> Cow<'static, str> {
+        (**self).state_label(index)
+    }
+}
+
 /// Report the first non-finite entry of `x`, if any (the default envelope).
 pub fn first_non_finite(x: &[f64]) -> Option<EnvelopeViolation> {
     x.iter()

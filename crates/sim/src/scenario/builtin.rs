@@ -71,11 +71,7 @@ fn copies<P: Plant + Clone + 'static>(
             format!("the `{model}` plant has no parameter perturbation model (only `xcell50` has)"),
         ));
     }
-    Ok(plant_team(vec![plant; ctx.followers]))
-}
-
-fn plant_team<P: Plant + Clone + 'static>(plants: Vec<P>) -> Arc<dyn PlantTeam> {
-    Arc::new(Plants(plants))
+    Ok(Arc::new(Plants::same(plant, ctx.followers)))
 }
 
 fn xcell50(v: &Value, ctx: &PlantContext<'_>) -> Result<Arc<dyn PlantTeam>, InvalidField> {
@@ -83,11 +79,10 @@ fn xcell50(v: &Value, ctx: &PlantContext<'_>) -> Result<Arc<dyn PlantTeam>, Inva
     let nominal = params
         .validate()
         .map_err(|e| plant_error("plant.params", e))?;
-    let plants: Vec<XCell50> = match ctx.uncertainty {
-        None => vec![nominal; ctx.followers],
-        Some(u) => perturbed(&nominal, u, ctx.followers)?,
-    };
-    Ok(plant_team(plants))
+    Ok(match ctx.uncertainty {
+        None => Arc::new(Plants::same(nominal, ctx.followers)),
+        Some(u) => Arc::new(Plants::each(perturbed(&nominal, u, ctx.followers)?)),
+    })
 }
 
 /// One perturbed airframe per follower. `u` comes from the [`PlantContext`], its seed already

@@ -135,8 +135,21 @@ pub trait LawPrototype: Send + Sync {
     fn diagnostic_names(&self) -> Vec<String>;
 }
 
-/// [`PlantTeam`] for any concrete plant type.
-pub(crate) struct Plants<P>(pub Vec<P>);
+/// [`PlantTeam`] for any concrete plant type: one plant per follower, each behind an `Arc`.
+/// A team of identical plants ([`Plants::same`]) shares one, so the runner streams one
+/// parameter set instead of one per follower (docs/performance.md, goal 3).
+pub(crate) struct Plants<P>(Vec<Arc<P>>);
+
+impl<P> Plants<P> {
+    /// `followers` copies of one plant, sharing it.
+    pub(crate) fn same(plant: P, followers: usize) -> Self {
+        Plants(vec![Arc::new(plant); followers])
+    }
+    /// One plant per follower, as given.
+    pub(crate) fn each(plants: Vec<P>) -> Self {
+        Plants(plants.into_iter().map(Arc::new).collect())
+    }
+}
 
 impl<P: Plant + Clone + 'static> PlantTeam for Plants<P> {
     fn followers(&self) -> usize {
@@ -380,7 +393,7 @@ impl Registry {
                     ),
                 ));
             }
-            Ok(Arc::new(Plants(plants)) as Arc<dyn PlantTeam>)
+            Ok(Arc::new(Plants::each(plants)) as Arc<dyn PlantTeam>)
         };
         self.plant_raw(name, description, schema_of::<T>(), Arc::new(b))
     }

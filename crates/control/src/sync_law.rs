@@ -29,6 +29,26 @@ use crate::{
 /// neighbours'.
 pub struct SyncLaw<A: Approximator + ?Sized> {
     nn: Arc<A>,
+    /// The constants, the same for every agent of a team: one shared copy, so that a large
+    /// team streams only each agent's own state (docs/performance.md, goal 3).
+    gains: Arc<Gains>,
+    /// θ̂ (`l`), then Z (`2ρ + dim η + 1`), then ψ (`l`), in one allocation: θ̂ and Z, what
+    /// every sample reads and writes, are adjacent.
+    buf: Box<[f64]>,
+    /// `l`, the number of weights (0 for `no_nn`).
+    l: usize,
+    phi_hat: f64,
+    s: f64,
+    /// ‖θ̂‖ at the last `control` call (before adaptation), a diagnostic.
+    theta_norm: f64,
+    /// Exponential discretisation: `(T, e^{−γ2σ2T}, (1 − e^{−γ2σ2T})/σ2, e^{−γ1σ1T},
+    /// (1 − e^{−γ1σ1T})/σ1)` for the last period seen.
+    exp_cache: [f64; 5],
+}
+
+/// The law's constants (validated parameters and sizes).
+#[derive(Debug)]
+struct Gains {
     lambda: Box<[f64]>,
     k: f64,
     gamma1: f64,
@@ -41,16 +61,6 @@ pub struct SyncLaw<A: Approximator + ?Sized> {
     variant: LawVariant,
     rho: usize,
     internal_dim: usize,
-    theta: Box<[f64]>,
-    phi_hat: f64,
-    psi: Box<[f64]>,
-    z: Box<[f64]>,
-    s: f64,
-    /// ‖θ̂‖ at the last `control` call (before adaptation), a diagnostic.
-    theta_norm: f64,
-    /// Exponential discretisation: `(T, e^{−γ2σ2T}, (1 − e^{−γ2σ2T})/σ2, e^{−γ1σ1T},
-    /// (1 − e^{−γ1σ1T})/σ1)` for the last period seen.
-    exp_cache: [f64; 5],
 }
 
 impl<A: Approximator + ?Sized> SyncLaw<A> {
@@ -80,22 +90,23 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
         let l = if uses_nn { nn.num_basis() } else { 0 };
         Ok(Self {
             nn,
-            lambda: p.lambda.clone().into_boxed_slice(),
-            k: p.k,
-            gamma1: p.gamma1,
-            sigma1: p.sigma1,
-            gamma2: p.gamma2,
-            sigma2: p.sigma2,
-            u_max: p.u_max,
-            direction: p.control_direction,
-            discretisation: p.discretisation,
-            variant: p.variant,
-            rho,
-            internal_dim,
-            theta: vec![0.0; l].into_boxed_slice(),
+            gains: Arc::new(Gains {
+                lambda: p.lambda.clone().into_boxed_slice(),
+                k: p.k,
+                gamma1: p.gamma1,
+                sigma1: p.sigma1,
+                gamma2: p.gamma2,
+                sigma2: p.sigma2,
+                u_max: p.u_max,
+                direction: p.control_direction,
+                discretisation: p.discretisation,
+                variant: p.variant,
+                rho,
+                internal_dim,
+            }),
+            buf: vec![0.0; 2 * l + n].into_boxed_slice(),
+            l,
             phi_hat: 0.0,
-            psi: vec![0.0; l].into_boxed_slice(),
-            z: vec![0.0; n].into_boxed_slice(),
             s: 0.0,
             theta_norm: 0.0,
             exp_cache: [f64::NAN; 5],
@@ -104,7 +115,7 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
 
     /// Which law this is.
     pub fn variant(&self) -> LawVariant {
-        self.variant
+        self.gains.variant
     }
     /// The shared approximator.
     pub fn approximator(&self) -> &Arc<A> {
@@ -114,11 +125,11 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     /// by [`ControlLaw::control_and_adapt`], the runner's call, which uses ψ inside its pass
     /// only ([`Approximator::basis_dot_update`]); wrap the law to see ψ at every sample.
     pub fn psi(&self) -> &[f64] {
-        &self.psi
+        &self.buf[self.buf.len() - self.l..]
     }
     /// The NN input Z = (x, η, z̄, y_r^(ρ)) of the last call (z̄ is the middle block).
     pub fn nn_input(&self) -> &[f64] {
-        &self.z
+        &self.buf[self.l..self.buf.len() - self.l]
     }
     /// The filtered error s of the last call.
     pub fn last_s(&self) -> f64 {
@@ -128,7 +139,8 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     /// Steps 1–2 of a sample: Z into its buffer, and s.
     #[inline(always)]
     fn prepare(&mut self, obs: &Observation<'_>) -> f64 {
-        let (rho, m) = (self.rho, self.internal_dim);
+        let gains = &*self.gains;
+        let (rho, m) = (gains.rho, gains.internal_dim);
         debug_assert_eq!(obs.x.len(), rho, "x must have ρ entries");
         debug_assert_eq!(obs.eta.len(), m, "η has the wrong dimension");
         debug_assert_eq!(
@@ -137,7 +149,8 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
             "reference must have ρ + 1 entries"
         );
         // Z = (x, η, z̄, y_r^(ρ)); zip never indexes out of bounds.
-        let (zx, rest) = self.z.split_at_mut(rho);
+        let (l, len) = (self.l, self.buf.len());
+        let (zx, rest) = self.buf[l..len - l].split_at_mut(rho);
         let (zeta, rest) = rest.split_at_mut(m);
         let (zbar, zref) = rest.split_at_mut(rho);
         for (d, &v) in zx.iter_mut().zip(obs.x) {
@@ -151,7 +164,8 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
         }
         zref[0] = obs.reference.get(rho).copied().unwrap_or(f64::NAN);
         // s = λ_1 z̄_1 + … + λ_(ρ−1) z̄_(ρ−1) + z̄_ρ
-        self.lambda
+        gains
+            .lambda
             .iter()
             .zip(zbar.iter())
             .map(|(l, z)| l * z)
@@ -162,15 +176,15 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     /// Step 3 from s and the basis reductions: the saturated input.
     #[inline(always)]
     fn finish(&mut self, s: f64, nn_term: f64, theta_norm2: f64) -> ControlOutput {
-        let v = nn_term + self.k * s + 0.5 * self.phi_hat * s;
-        let u_raw = -self.direction * v;
-        let u = u_raw.clamp(-self.u_max, self.u_max);
+        let v = nn_term + self.gains.k * s + 0.5 * self.phi_hat * s;
+        let u_raw = -self.gains.direction * v;
+        let u = u_raw.clamp(-self.gains.u_max, self.gains.u_max);
         self.s = s;
         self.theta_norm = theta_norm2.sqrt();
         ControlOutput {
             u,
             s,
-            saturated: u_raw.abs() > self.u_max,
+            saturated: u_raw.abs() > self.gains.u_max,
         }
     }
 
@@ -178,24 +192,24 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     /// φ̂ ← a1 φ̂ + b1 s²/2.
     #[inline]
     fn step_coefficients(&mut self, dt: f64) -> (f64, f64, f64, f64) {
-        match self.discretisation {
+        match self.gains.discretisation {
             Discretisation::Euler => (
-                1.0 - dt * self.gamma2 * self.sigma2,
-                dt * self.gamma2,
-                1.0 - dt * self.gamma1 * self.sigma1,
-                dt * self.gamma1,
+                1.0 - dt * self.gains.gamma2 * self.gains.sigma2,
+                dt * self.gains.gamma2,
+                1.0 - dt * self.gains.gamma1 * self.gains.sigma1,
+                dt * self.gains.gamma1,
             ),
             Discretisation::Exponential => {
                 if self.exp_cache[0] != dt {
                     // 1 − e^{−x} = −expm1(−x), accurate for small x.
-                    let x2 = self.gamma2 * self.sigma2 * dt;
-                    let x1 = self.gamma1 * self.sigma1 * dt;
+                    let x2 = self.gains.gamma2 * self.gains.sigma2 * dt;
+                    let x1 = self.gains.gamma1 * self.gains.sigma1 * dt;
                     self.exp_cache = [
                         dt,
                         (-x2).exp(),
-                        -(-x2).exp_m1() / self.sigma2,
+                        -(-x2).exp_m1() / self.gains.sigma2,
                         (-x1).exp(),
-                        -(-x1).exp_m1() / self.sigma1,
+                        -(-x1).exp_m1() / self.gains.sigma1,
                     ];
                 }
                 let c = self.exp_cache;
@@ -207,15 +221,16 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
 
 impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
     fn relative_degree(&self) -> usize {
-        self.rho
+        self.gains.rho
     }
 
     fn control(&mut self, obs: &Observation<'_>) -> ControlOutput {
         let s = self.prepare(obs);
-        let (nn_term, theta_norm2) = if self.theta.is_empty() {
+        let (nn_term, theta_norm2) = if self.l == 0 {
             (0.0, 0.0)
         } else {
-            self.nn.basis_dot(&self.theta, &self.z, &mut self.psi)
+            let (nn, (theta, z, psi)) = (&self.nn, split(&mut self.buf, self.l));
+            nn.basis_dot(theta, z, psi)
         };
         self.finish(s, nn_term, theta_norm2)
     }
@@ -223,7 +238,8 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
     fn adapt(&mut self, dt: f64) {
         let (a2, b2, a1, b1) = self.step_coefficients(dt);
         let s = self.s;
-        synctrack_nn::update_weights(&mut self.theta, &self.psi, a2, b2 * s);
+        let (theta, _, psi) = split(&mut self.buf, self.l);
+        synctrack_nn::update_weights(theta, psi, a2, b2 * s);
         self.phi_hat = a1 * self.phi_hat + b1 * (0.5 * s * s);
     }
 
@@ -239,11 +255,11 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
     ) -> ControlOutput {
         let s = self.prepare(obs);
         let (a2, b2, a1, b1) = self.step_coefficients(dt);
-        let (nn_term, theta_norm2) = if self.theta.is_empty() {
+        let (nn_term, theta_norm2) = if self.l == 0 {
             (0.0, 0.0)
         } else {
-            self.nn
-                .basis_dot_update(&mut self.theta, &self.z, &mut self.psi, a2, b2 * s)
+            let (nn, (theta, z, psi)) = (&self.nn, split(&mut self.buf, self.l));
+            nn.basis_dot_update(theta, z, psi, a2, b2 * s)
         };
         let out = self.finish(s, nn_term, theta_norm2);
         self.diagnostics(diagnostics);
@@ -252,18 +268,18 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
     }
 
     fn reference_mode(&self) -> ReferenceMode {
-        match self.variant {
+        match self.gains.variant {
             LawVariant::FullInformation => ReferenceMode::Leader,
             LawVariant::Synchronised | LawVariant::NoNn => ReferenceMode::Neighbours,
         }
     }
 
     fn internal_dim(&self) -> Option<usize> {
-        Some(self.internal_dim)
+        Some(self.gains.internal_dim)
     }
 
     fn input_limit(&self) -> Option<f64> {
-        self.u_max.is_finite().then_some(self.u_max)
+        self.gains.u_max.is_finite().then_some(self.gains.u_max)
     }
 
     fn diagnostic_names(&self) -> Vec<String> {
@@ -279,7 +295,7 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
     }
 
     fn adaptive_state(&self) -> Vec<f64> {
-        let mut v = self.theta.to_vec();
+        let mut v = self.theta().to_vec();
         v.push(self.phi_hat);
         v
     }
@@ -289,7 +305,7 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
             Some((&phi_hat, theta)) => self.set_weights(theta, phi_hat),
             None => Err(ControlError::DimensionMismatch {
                 what: "adaptive state (θ̂ then φ̂)",
-                expected: self.theta.len() + 1,
+                expected: self.l + 1,
                 got: 0,
             }),
         }
@@ -302,7 +318,7 @@ pub const DIAGNOSTICS: [&str; 2] = ["theta_norm", "phi_hat"];
 impl<A: Approximator + ?Sized> SyncLaw<A> {
     /// Current NN weights θ̂ (empty for `no_nn`).
     pub fn theta(&self) -> &[f64] {
-        &self.theta
+        &self.buf[..self.l]
     }
 
     /// Current bound estimate φ̂.
@@ -313,10 +329,10 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     /// Overwrite θ̂ and φ̂ (initial conditions, checkpoints, tests). `theta.len()` must equal
     /// `self.theta().len()`; every value finite.
     pub fn set_weights(&mut self, theta: &[f64], phi_hat: f64) -> Result<(), ControlError> {
-        if theta.len() != self.theta.len() {
+        if theta.len() != self.l {
             return Err(ControlError::DimensionMismatch {
                 what: "theta",
-                expected: self.theta.len(),
+                expected: self.l,
                 got: theta.len(),
             });
         }
@@ -332,7 +348,7 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
                 format!("must be finite, got {phi_hat}"),
             ));
         }
-        self.theta.copy_from_slice(theta);
+        self.buf[..self.l].copy_from_slice(theta);
         self.phi_hat = phi_hat;
         Ok(())
     }
@@ -343,10 +359,8 @@ impl<A: Approximator + ?Sized> Clone for SyncLaw<A> {
     fn clone(&self) -> Self {
         Self {
             nn: Arc::clone(&self.nn),
-            lambda: self.lambda.clone(),
-            theta: self.theta.clone(),
-            psi: self.psi.clone(),
-            z: self.z.clone(),
+            gains: Arc::clone(&self.gains),
+            buf: self.buf.clone(),
             ..*self
         }
     }
@@ -355,18 +369,26 @@ impl<A: Approximator + ?Sized> Clone for SyncLaw<A> {
 impl<A: Approximator + ?Sized> std::fmt::Debug for SyncLaw<A> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SyncLaw")
-            .field("variant", &self.variant)
-            .field("rho", &self.rho)
-            .field("internal_dim", &self.internal_dim)
-            .field("lambda", &self.lambda)
-            .field("k", &self.k)
-            .field("gammas", &(self.gamma1, self.gamma2))
-            .field("sigmas", &(self.sigma1, self.sigma2))
-            .field("u_max", &self.u_max)
-            .field("control_direction", &self.direction)
-            .field("discretisation", &self.discretisation)
-            .field("theta_len", &self.theta.len())
+            .field("variant", &self.gains.variant)
+            .field("rho", &self.gains.rho)
+            .field("internal_dim", &self.gains.internal_dim)
+            .field("lambda", &self.gains.lambda)
+            .field("k", &self.gains.k)
+            .field("gammas", &(self.gains.gamma1, self.gains.gamma2))
+            .field("sigmas", &(self.gains.sigma1, self.gains.sigma2))
+            .field("u_max", &self.gains.u_max)
+            .field("control_direction", &self.gains.direction)
+            .field("discretisation", &self.gains.discretisation)
+            .field("theta_len", &self.l)
             .field("phi_hat", &self.phi_hat)
             .finish_non_exhaustive()
     }
+}
+
+/// θ̂, Z and ψ of a law's buffer (`l` weights), borrowed apart.
+#[inline(always)]
+fn split(buf: &mut [f64], l: usize) -> (&mut [f64], &mut [f64], &mut [f64]) {
+    let (theta, rest) = buf.split_at_mut(l);
+    let (z, psi) = rest.split_at_mut(rest.len() - l);
+    (theta, z, psi)
 }

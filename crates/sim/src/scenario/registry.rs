@@ -143,7 +143,8 @@ pub(crate) struct Plants<P>(Vec<Arc<P>>);
 impl<P> Plants<P> {
     /// `followers` copies of one plant, sharing it.
     pub(crate) fn same(plant: P, followers: usize) -> Self {
-        Plants(vec![Arc::new(plant); followers])
+        let shared = Arc::new(plant);
+        Plants((0..followers).map(|_| Arc::clone(&shared)).collect())
     }
     /// One plant per follower, as given.
     pub(crate) fn each(plants: Vec<P>) -> Self {

@@ -149,8 +149,8 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
             "reference must have ρ + 1 entries"
         );
         // Z = (x, η, z̄, y_r^(ρ)); zip never indexes out of bounds.
-        let (l, len) = (self.l, self.buf.len());
-        let (zx, rest) = self.buf[l..len - l].split_at_mut(rho);
+        let (_, z, _) = split(&mut self.buf, self.l);
+        let (zx, rest) = z.split_at_mut(rho);
         let (zeta, rest) = rest.split_at_mut(m);
         let (zbar, zref) = rest.split_at_mut(rho);
         for (d, &v) in zx.iter_mut().zip(obs.x) {

@@ -16,7 +16,6 @@ use nalgebra::DMatrix;
 pub use nalgebra::Complex;
 
 use crate::dense;
-
 use crate::structure::Components;
 use crate::{Graph, Neighbours};
 

@@ -152,7 +152,7 @@ impl<P> Plants<P> {
     }
 }
 
-impl<P: Plant + Clone + 'static> PlantTeam for Plants<P> {
+impl<P: Plant + 'static> PlantTeam for Plants<P> {
     fn followers(&self) -> usize {
         self.0.len()
     }
@@ -570,4 +570,27 @@ fn absorb_defs(mut schema: Value, defs: &mut Map<String, Value>) -> Value {
         }
     }
     schema
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use synctrack_plant::ChainOfIntegrators;
+
+    #[test]
+    fn a_team_of_copies_shares_one_plant_and_each_keeps_its_own() {
+        let same = Plants::same(ChainOfIntegrators::constant(2, 0.5, 2.0).unwrap(), 4);
+        assert_eq!(same.followers(), 4);
+        assert!(same.0.iter().all(|p| Arc::ptr_eq(p, &same.0[0])));
+        assert_eq!(Arc::strong_count(&same.0[0]), 4);
+
+        let each = Plants::each(vec![
+            ChainOfIntegrators::constant(2, 0.5, 2.0).unwrap(),
+            ChainOfIntegrators::constant(2, -1.0, 3.0).unwrap(),
+        ]);
+        assert!(!Arc::ptr_eq(&each.0[0], &each.0[1]));
+        // y'' = b + g u with constant b and g: agent 1 reports its own pair, not agent 0's
+        assert_eq!(each.normal_form(0, &[0.0, 0.0]), (0.5, 2.0));
+        assert_eq!(each.normal_form(1, &[0.0, 0.0]), (-1.0, 3.0));
+    }
 }

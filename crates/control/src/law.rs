@@ -188,6 +188,14 @@ pub trait ControlLaw: Send {
         let _ = model;
         self.control(obs)
     }
+    /// A cache hint, with no effect on any value: the runner calls it for the next agent of
+    /// a block while the current one computes, so that the memory this law's next sample
+    /// reads is on its way. Worth overriding (with [`synctrack_nn::prefetch`]) for a law
+    /// whose per-agent state is more than a few cache lines, such as the paper's θ̂; large
+    /// teams then pay less for state that no longer fits in cache (docs/performance.md).
+    /// The default does nothing.
+    #[inline]
+    fn prefetch(&self) {}
 }
 
 impl<L: ControlLaw + ?Sized> ControlLaw for Box<L> {
@@ -239,5 +247,9 @@ impl<L: ControlLaw + ?Sized> ControlLaw for Box<L> {
     #[inline]
     fn control_with_model(&mut self, obs: &Observation<'_>, model: ModelValues) -> ControlOutput {
         (**self).control_with_model(obs, model)
+    }
+    #[inline]
+    fn prefetch(&self) {
+        (**self).prefetch();
     }
 }

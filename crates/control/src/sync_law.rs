@@ -224,6 +224,13 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
         self.gains.rho
     }
 
+    /// θ̂ and Z, the part of the buffer the next sample reads first (ψ is written before it
+    /// is read).
+    #[inline]
+    fn prefetch(&self) {
+        synctrack_nn::prefetch(&self.buf[..self.buf.len() - self.l]);
+    }
+
     fn control(&mut self, obs: &Observation<'_>) -> ControlOutput {
         let s = self.prepare(obs);
         let (nn_term, theta_norm2) = if self.l == 0 {

@@ -45,6 +45,7 @@ mod error;
 mod fastexp;
 mod halton;
 mod layout;
+mod prefetch;
 mod rbf;
 mod spec;
 
@@ -52,5 +53,6 @@ pub use approximator::{Approximator, dot_and_norm2, update_weights};
 pub use error::NnError;
 pub use halton::{first_primes, halton, halton_into, radical_inverse};
 pub use layout::{CentreLayout, MAX_CENTRE_ENTRIES, MAX_NODES};
+pub use prefetch::prefetch;
 pub use rbf::RbfNetwork;
 pub use spec::RbfSpec;

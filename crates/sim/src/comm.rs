@@ -223,6 +223,17 @@ pub(crate) struct RingView<'a> {
 }
 
 impl<'a> RingView<'a> {
+    /// The whole stored slot of sample `k` (`slot_len` values: every node's row).
+    #[inline]
+    pub fn slot(&self, k: u64) -> &'a [f64] {
+        let slot = (k % self.depth as u64) as usize;
+        if slot < self.write_slot {
+            &self.before[slot * self.slot_len..][..self.slot_len]
+        } else {
+            debug_assert!(slot > self.write_slot);
+            &self.after[(slot - self.write_slot - 1) * self.slot_len..][..self.slot_len]
+        }
+    }
     /// The broadcast row of `node` at sample `k` (which must be a stored, readable sample).
     #[inline]
     pub fn row(&self, k: u64, node: usize) -> &'a [f64] {
@@ -234,6 +245,42 @@ impl<'a> RingView<'a> {
             debug_assert!(slot > self.write_slot);
             &self.after[(slot - self.write_slot - 1) * self.slot_len + off..][..self.row_len]
         }
+    }
+}
+
+/// Ask the cache for the broadcast rows that [`gather`] will read for follower `i` at sample
+/// `k` (a hint; no value changes). The runner calls it one agent ahead: on a large team the
+/// rows of a random graph's neighbours are scattered over the ring and would otherwise miss
+/// the cache one after the other.
+#[inline]
+pub(crate) fn prefetch_rows(
+    model: &CommModel,
+    phase: usize,
+    i: usize,
+    k: u64,
+    ring: &RingView<'_>,
+) {
+    let topo = &model.phases[phase].topology;
+    let now = ring.slot(k);
+    for e in topo.offsets[i]..topo.offsets[i + 1] {
+        synctrack_nn::prefetch(source_row(topo, e, k, ring, now));
+    }
+}
+
+/// The row that link `e` delivers at sample `k`: from `now` (the slot of `k`) when the link
+/// has no delay, the common case, without locating the slot again.
+#[inline(always)]
+fn source_row<'a>(
+    topo: &Topology,
+    e: usize,
+    k: u64,
+    ring: &RingView<'a>,
+    now: &'a [f64],
+) -> &'a [f64] {
+    let src = topo.sources[e] as usize;
+    match topo.delays[e] {
+        0 => &now[src * ring.row_len..][..ring.row_len],
+        d => ring.row(k.saturating_sub(u64::from(d)), src),
     }
 }
 
@@ -257,11 +304,9 @@ pub(crate) fn gather(
     let rl = ring.row_len;
     match model.loss {
         None => {
+            let now = ring.slot(k);
             for e in range {
-                let src = ring.row(
-                    k.saturating_sub(u64::from(topo.delays[e])),
-                    topo.sources[e] as usize,
-                );
+                let src = source_row(topo, e, k, ring, now);
                 let a = topo.weights[e];
                 for (o, y) in out.iter_mut().zip(src) {
                     *o += a * y;

@@ -27,7 +27,7 @@ use rayon::prelude::*;
 use synctrack_control::{ControlLaw, ModelValues, Observation, ReferenceMode};
 use synctrack_plant::Plant;
 
-use crate::comm::{CommModel, RingView, gather};
+use crate::comm::{CommModel, RingView, gather, prefetch_rows};
 use crate::error::{Divergence, SimError};
 use crate::integrate::{Integrator, Rhs, Scratch};
 use crate::noise::MeasurementNoise;
@@ -458,6 +458,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
             t,
             last,
             dims: &self.dims,
+            prefetch: self.plants.len() >= PREFETCH_MIN_FOLLOWERS,
         };
         let rows = &mut write[self.dims.rl..];
         let parallel = self.blocks.len() > 1;
@@ -494,7 +495,15 @@ struct Ctx<'a, P, D> {
     t: f64,
     last: bool,
     dims: &'a Dims,
+    /// Whether `step_block` prefetches the next agent's state ([`PREFETCH_MIN_FOLLOWERS`]).
+    prefetch: bool,
 }
+
+/// Teams of at least this many followers prefetch the next agent's law state and neighbour
+/// rows while an agent computes. Smaller teams' state (about 1 KB per agent for the paper's
+/// law) stays in the L2 cache, where the hint would only cost instructions; larger ones
+/// stream it from L3 or memory every sample (docs/performance.md).
+const PREFETCH_MIN_FOLLOWERS: usize = 1024;
 
 /// Measure plant `x` with last input `u_prev` into a broadcast row; returns y.
 #[inline]
@@ -541,6 +550,14 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
     let base = topo.offsets()[b.start];
     for j in 0..b.len {
         let gi = b.start + j;
+        // The next agent's law state and neighbour rows start loading while this one
+        // computes (docs/performance.md, "prefetch").
+        if ctx.prefetch && j + 2 < b.len {
+            b.laws[j + 2].prefetch();
+            if ctx.source == ReferenceMode::Neighbours {
+                prefetch_rows(ctx.comm, ctx.phase, gi + 2, ctx.k, &ctx.view);
+            }
+        }
         match ctx.source {
             ReferenceMode::Neighbours => {
                 let lo = (topo.offsets()[gi] - base) * rl;

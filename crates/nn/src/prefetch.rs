@@ -1,0 +1,50 @@
+//! A cache hint for the runner: ask the CPU to start loading memory that the next agent's
+//! step will read, while the current agent computes.
+//!
+//! This lives here because it is the crate that may contain `unsafe` code (the basis kernel);
+//! the function itself is safe to call with any slice.
+
+/// Bytes per cache line on every x86-64 and the common AArch64 cores.
+const LINE: usize = 64;
+
+/// Hint that `data` will be read soon: one prefetch per cache line it touches, into every
+/// level of the cache. A hint only: it changes no value, never faults, and is a no-op on
+/// targets other than x86-64. Cost: one instruction per 64 bytes.
+#[inline(always)]
+pub fn prefetch(data: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        let start = data.as_ptr() as usize & !(LINE - 1);
+        let end = data.as_ptr() as usize + std::mem::size_of_val(data);
+        let mut at = start;
+        while at < end {
+            // SAFETY: PREFETCHT0 (SSE, part of the x86-64 baseline) is a hint that neither
+            // faults nor changes architectural state, whatever the address; `at` lies within
+            // a cache line that `data` occupies.
+            #[allow(unsafe_code)]
+            unsafe {
+                _mm_prefetch::<_MM_HINT_T0>(at as *const i8)
+            };
+            at += LINE;
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = data;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::prefetch;
+
+    #[test]
+    fn changes_no_value_on_empty_unaligned_and_long_slices() {
+        let v: Vec<f64> = (0..1000).map(f64::from).collect();
+        let before = v.clone();
+        prefetch(&[]);
+        prefetch(&v[3..4]);
+        prefetch(&v[1..999]);
+        prefetch(&v);
+        assert_eq!(v, before);
+    }
+}

@@ -1,23 +1,29 @@
 //! The basis kernel written with AVX2 intrinsics (x86-64 only, chosen at run time).
 //!
 //! The same arithmetic as the portable blocked kernel (`RbfNetwork::blocked`) and
-//! [`crate::fastexp`], operation for operation and in the same order, four lanes at a time;
-//! no fused multiply-add. So the results are bit-identical to the portable path (tested in
-//! `tests/rbf_basis.rs`), and the autovectoriser's choices no longer decide the cost.
+//! [`crate::fastexp`], operation for operation and in the same order, four lanes at a time.
+//! Where those use a fused multiply-add (`f64::mul_add`: the squared distances and `exp`'s
+//! reduction and polynomial) this uses the FMA instruction, which rounds once exactly as
+//! `mul_add` does; everything else (the θ reductions and update, which must match
+//! [`crate::dot_and_norm2`] and [`crate::update_weights`]) stays unfused. So the results are
+//! bit-identical to the portable path (tested in `tests/rbf_basis.rs`), and the
+//! autovectoriser's choices no longer decide the cost. The kernel needs AVX2 and FMA, both
+//! detected at run time by the caller.
 //!
 //! Unsafe code here is only the unaligned loads and stores of four `f64` from arrays whose
-//! length the type already fixes, and the calls into `#[target_feature(enable = "avx2")]`
+//! length the type already fixes, and the calls into `#[target_feature(enable = "avx2,fma")]`
 //! functions from one another.
 #![allow(unsafe_code)]
 
 use std::arch::x86_64::{
     __m256d, _CMP_LT_OQ, _mm256_add_epi64, _mm256_add_pd, _mm256_blendv_pd, _mm256_castpd_si256,
-    _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_epi64x,
-    _mm256_set1_pd, _mm256_setzero_pd, _mm256_slli_epi64, _mm256_storeu_pd, _mm256_sub_pd,
-    _mm256_xor_pd,
+    _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_fmadd_pd, _mm256_fnmadd_pd, _mm256_loadu_pd,
+    _mm256_mul_pd, _mm256_set1_epi64x, _mm256_set1_pd, _mm256_setzero_pd, _mm256_slli_epi64,
+    _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd,
 };
 
 use crate::fastexp::{LN2_HI, LN2_LO, Q, SHIFT, X_MIN};
+use crate::rbf::MAX_BLOCKED_INPUTS;
 
 /// Centres per block: two registers of four lanes (the layout of `centres_c`).
 pub(crate) const LANES: usize = 8;
@@ -80,25 +86,25 @@ const ONE: usize = 14;
 const XMIN: usize = 15;
 
 /// `exp(x)` in four lanes, exactly as [`crate::fastexp::exp_nonpos`] computes it.
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 #[inline]
 fn exp_nonpos(x: __m256d) -> __m256d {
     let c = |i: usize| load(&K[i]);
-    let (mul, add, sub) = (_mm256_mul_pd, _mm256_add_pd, _mm256_sub_pd);
-    let t = add(mul(x, c(LOG2E)), c(SH));
+    let (mul, add, sub, fma) = (_mm256_mul_pd, _mm256_add_pd, _mm256_sub_pd, _mm256_fmadd_pd);
+    let t = fma(x, c(LOG2E), c(SH));
     let n = sub(t, c(SH));
-    let r = sub(sub(x, mul(n, c(HI))), mul(n, c(LO)));
+    let r = _mm256_fnmadd_pd(n, c(LO), _mm256_fnmadd_pd(n, c(HI), x));
     let r2 = mul(r, r);
     let r4 = mul(r2, r2);
-    let p01 = add(c(Q0), mul(c(Q0 + 1), r));
-    let p23 = add(c(Q0 + 2), mul(c(Q0 + 3), r));
-    let p45 = add(c(Q0 + 4), mul(c(Q0 + 5), r));
-    let p67 = add(c(Q0 + 6), mul(c(Q0 + 7), r));
-    let p89 = add(c(Q0 + 8), mul(c(Q0 + 9), r));
-    let a = add(p01, mul(p23, r2));
-    let b = add(p45, mul(p67, r2));
-    let q = add(add(a, mul(b, r4)), mul(p89, mul(r4, r4)));
-    let p = add(add(c(ONE), r), mul(r2, q));
+    let p01 = fma(c(Q0 + 1), r, c(Q0));
+    let p23 = fma(c(Q0 + 3), r, c(Q0 + 2));
+    let p45 = fma(c(Q0 + 5), r, c(Q0 + 4));
+    let p67 = fma(c(Q0 + 7), r, c(Q0 + 6));
+    let p89 = fma(c(Q0 + 9), r, c(Q0 + 8));
+    let a = fma(p23, r2, p01);
+    let b = fma(p67, r2, p45);
+    let q = fma(p89, mul(r4, r4), fma(b, r4, a));
+    let p = fma(r2, q, add(c(ONE), r));
     let bits = _mm256_add_epi64(_mm256_castpd_si256(t), _mm256_set1_epi64x(1023));
     let scale = _mm256_castsi256_pd(_mm256_slli_epi64::<52>(bits));
     let y = mul(p, scale);
@@ -119,26 +125,36 @@ pub(crate) enum Weights<'a> {
     Update(&'a mut [f64], f64, f64),
 }
 
+/// The raw NN input and its normalisation: `ẑ_d = (z_d − offset_d) · gain_d`, formed inside
+/// the kernel (into registers for up to 12 inputs) instead of into a buffer first.
+#[derive(Clone, Copy)]
+pub(crate) struct Input<'a> {
+    pub z: &'a [f64],
+    pub offset: &'a [f64],
+    pub gain: &'a [f64],
+}
+
 /// ψ into `psi` and, with weights, `(θᵀψ, ‖θ‖²)` in the order of [`crate::dot_and_norm2`]
 /// (and their update, [`Weights::Update`]).
-/// `zh` holds the normalised inputs `(Z_d − offset_d)/(scale_d w)`, `centres` the blocked
-/// layout (`n · LANES` values per block, `⌈l / LANES⌉` blocks).
+/// `input` gives the normalised inputs `(Z_d − offset_d)/(scale_d w)` (at most
+/// `MAX_BLOCKED_INPUTS`), `centres` the blocked layout (`n · LANES` values per block,
+/// `⌈l / LANES⌉` blocks).
 ///
 /// Networks of up to 12 inputs run a copy of the kernel compiled for their exact input count:
 /// the loop over the inputs is unrolled and the broadcast inputs stay in registers across the
 /// blocks. Wider ones run the same kernel with a loop.
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 pub(crate) fn blocked(
     centres: &[f64],
-    zh: &[f64],
+    input: Input<'_>,
     theta: Weights<'_>,
     psi: &mut [f64],
 ) -> (f64, f64) {
     macro_rules! fixed {
         ($($n:literal)*) => {
-            match zh.len() {
-                $($n => blocked_n::<$n>(centres, zh, theta, psi),)*
-                _ => blocked_n::<0>(centres, zh, theta, psi),
+            match input.z.len() {
+                $($n => blocked_n::<$n>(centres, input, theta, psi),)*
+                _ => blocked_n::<0>(centres, input, theta, psi),
             }
         };
     }
@@ -147,7 +163,7 @@ pub(crate) fn blocked(
 
 /// Squared distances of one block of [`LANES`] centres: `N` inputs broadcast in `zb`, or
 /// (`N = 0`) any number, broadcast as they are read from `zh`.
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 #[inline]
 fn block_distances<const N: usize>(
     block: &[f64],
@@ -158,8 +174,8 @@ fn block_distances<const N: usize>(
     let mut step = |zv: __m256d, row: &[f64]| {
         let e0 = _mm256_sub_pd(zv, load(quad(row, 0)));
         let e1 = _mm256_sub_pd(zv, load(quad(row, 4)));
-        acc0 = _mm256_add_pd(acc0, _mm256_mul_pd(e0, e0));
-        acc1 = _mm256_add_pd(acc1, _mm256_mul_pd(e1, e1));
+        acc0 = _mm256_fmadd_pd(e0, e0, acc0);
+        acc1 = _mm256_fmadd_pd(e1, e1, acc1);
     };
     if N == 0 {
         for (&zd, row) in zh.iter().zip(block.chunks_exact(LANES)) {
@@ -175,19 +191,29 @@ fn block_distances<const N: usize>(
 }
 
 /// [`blocked`] for `N` inputs (`N = 0`: any number).
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 #[inline]
 fn blocked_n<const N: usize>(
     centres: &[f64],
-    zh: &[f64],
+    input: Input<'_>,
     mut weights: Weights<'_>,
     psi: &mut [f64],
 ) -> (f64, f64) {
-    let (n, l) = (zh.len(), psi.len());
+    let Input { z, offset, gain } = input;
+    let (n, l) = (z.len(), psi.len());
+    assert!(offset.len() == n && gain.len() == n && n <= MAX_BLOCKED_INPUTS);
     let mut zb = [_mm256_setzero_pd(); N];
-    for d in 0..N {
-        zb[d] = _mm256_set1_pd(zh[d]);
+    let mut zh_buf = [0.0f64; MAX_BLOCKED_INPUTS];
+    if N == 0 {
+        for d in 0..n {
+            zh_buf[d] = (z[d] - offset[d]) * gain[d];
+        }
+    } else {
+        for d in 0..N {
+            zb[d] = _mm256_set1_pd((z[d] - offset[d]) * gain[d]);
+        }
     }
+    let zh = &zh_buf[..n];
     let neg = _mm256_set1_pd(-0.0);
     let (a, c) = match weights {
         Weights::Update(_, a, c) => (a, c),
@@ -258,7 +284,7 @@ fn blocked_n<const N: usize>(
 
 /// The four lanes of the reductions summed as [`crate::dot_and_norm2`] sums them, then the
 /// remaining entries one by one.
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 #[inline]
 fn finish(dot: __m256d, nrm: __m256d, theta: &[f64], psi: &[f64]) -> (f64, f64) {
     let (mut dv, mut nv) = ([0.0f64; 4], [0.0f64; 4]);

@@ -6,8 +6,11 @@
 //! (Cody–Waite, `|r| ≤ ln 2 / 2`), `exp(r) ≈ 1 + r + r² q(r)` with `q` of degree 9 (the
 //! Chebyshev approximation of `(eʳ − 1 − r)/r²` on `[−ln 2/2, ln 2/2]`, computed with mpmath at
 //! 50 digits; its own relative error is `1.6e-17`, far below half an ulp), and `2^n` assembled
-//! from its bit pattern. Every step is straight-line arithmetic, bit casts and one select, so
-//! LLVM turns a loop over a slice into SIMD code.
+//! from its bit pattern. Every step is straight-line arithmetic, bit casts and one select.
+//! The reduction and the polynomial use fused multiply-adds (`f64::mul_add`, one rounding
+//! each): the AVX2 + FMA kernel ([`crate::RbfNetwork`]'s dispatched path) forms them with the
+//! FMA instruction, bit for bit the same. Without FMA hardware `mul_add` is a libm call, so
+//! the portable path is slower there; it gives the same bits.
 //!
 //! Accuracy (tested in this module against `f64::exp` over `[-708, 0]`): relative error below
 //! `4e-16` (two ulps). Below `-708` the result is flushed to `0` (true value `< 3.3e-308`);
@@ -40,21 +43,21 @@ pub(crate) const Q: [f64; 10] = [
 pub(crate) fn exp_nonpos(x: f64) -> f64 {
     // No clamp is needed: for x < X_MIN the final select discards whatever the reduction
     // produced (even NaN from x = −∞), and a NaN x fails the comparison and stays NaN.
-    let t = x * std::f64::consts::LOG2_E + SHIFT;
+    let t = x.mul_add(std::f64::consts::LOG2_E, SHIFT);
     let n = t - SHIFT;
-    let r = (x - n * LN2_HI) - n * LN2_LO;
+    let r = (-n).mul_add(LN2_LO, (-n).mul_add(LN2_HI, x));
     // Estrin evaluation of q: short dependency chains, good for SIMD.
     let r2 = r * r;
     let r4 = r2 * r2;
-    let p01 = Q[0] + Q[1] * r;
-    let p23 = Q[2] + Q[3] * r;
-    let p45 = Q[4] + Q[5] * r;
-    let p67 = Q[6] + Q[7] * r;
-    let p89 = Q[8] + Q[9] * r;
-    let a = p01 + p23 * r2;
-    let b = p45 + p67 * r2;
-    let q = (a + b * r4) + p89 * (r4 * r4);
-    let p = (1.0 + r) + r2 * q;
+    let p01 = Q[1].mul_add(r, Q[0]);
+    let p23 = Q[3].mul_add(r, Q[2]);
+    let p45 = Q[5].mul_add(r, Q[4]);
+    let p67 = Q[7].mul_add(r, Q[6]);
+    let p89 = Q[9].mul_add(r, Q[8]);
+    let a = p23.mul_add(r2, p01);
+    let b = p67.mul_add(r2, p45);
+    let q = p89.mul_add(r4 * r4, b.mul_add(r4, a));
+    let p = r2.mul_add(q, 1.0 + r);
     // Low bits of t hold n + 2^51; shifting by 52 keeps the low 12 bits of n + 1023, the
     // biased exponent of 2^n (n ∈ [-1021, 1023] whenever the result is kept).
     let scale = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);

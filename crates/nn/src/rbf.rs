@@ -13,15 +13,16 @@ use crate::{Approximator, NnError};
 /// The centres are kept twice: row-major `l × n` in normalised units (for inspection,
 /// [`RbfNetwork::centre`]) and, for evaluation, transposed and pre-divided by `w`
 /// (`n` contiguous rows of `l`). [`Approximator::basis`] then runs, for each input `d`,
-/// one straight loop over all centres, `acc_k += (ẑ_d − c_kd / w)²` with
+/// one straight loop over all centres, `acc_k ← fma(e, e, acc_k)`, `e = ẑ_d − c_kd / w`, with
 /// `ẑ_d = (Z_d − offset_d) / (scale_d w)` computed once, and finishes with a vectorised
 /// `exp(−acc_k)`. No allocation, no branches in the inner loops. That row-by-row loop is now
 /// the path for networks of more than 64 inputs and the reference of the tests. The hot path is
 /// a third copy of the centres, in blocks of 8 (`centres_c`). For each block the
 /// distances accumulate in registers over the inputs, then `exp`, then (for
-/// [`Approximator::basis_dot`]) the block's share of θᵀψ and ‖θ‖². With AVX2 this runs in
-/// intrinsics, chosen at run time. The sums are formed in the same order, so every path is
-/// bit-identical (tested).
+/// [`Approximator::basis_dot`]) the block's share of θᵀψ and ‖θ‖². With AVX2 and FMA this
+/// runs in intrinsics, chosen at run time. The sums are formed in the same order, and the
+/// squared distances and `exp` use fused multiply-adds (`f64::mul_add`) on every path, so
+/// every path is bit-identical (tested).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RbfNetwork {
     inputs: usize,
@@ -49,7 +50,7 @@ const _: () = assert!(LANES == crate::avx2::LANES);
 
 /// Inputs up to this many take the blocked kernel (the ẑ of one evaluation sit in a stack
 /// array); wider networks take the row-by-row loop.
-const MAX_BLOCKED_INPUTS: usize = 64;
+pub(crate) const MAX_BLOCKED_INPUTS: usize = 64;
 
 impl RbfNetwork {
     /// Build a network from row-major centres (`centres.len() = l · inputs`, normalised
@@ -179,7 +180,7 @@ impl RbfNetwork {
             let zh = (zd - o) * g;
             for (acc, &c) in psi.iter_mut().zip(row) {
                 let e = zh - c;
-                *acc += e * e;
+                *acc = e.mul_add(e, *acc);
             }
         }
     }
@@ -233,7 +234,7 @@ impl RbfNetwork {
                 let row: &[f64; LANES] = row.try_into().unwrap();
                 for j in 0..LANES {
                     let e = zd - row[j];
-                    acc[j] += e * e;
+                    acc[j] = e.mul_add(e, acc[j]);
                 }
             }
             let mut p = [0.0f64; LANES];
@@ -281,17 +282,17 @@ impl RbfNetwork {
         (d, m)
     }
 
-    /// The same code compiled for AVX2 (four f64 lanes instead of two), chosen at run time
-    /// by [`Approximator::basis`], so a portable binary still uses the wide registers. Rust
-    /// never contracts `a * b + c` into a fused multiply-add, so the results are
-    /// bit-identical to [`Self::basis_portable`] (tested).
+    /// The same arithmetic in AVX2 + FMA intrinsics (four f64 lanes), chosen at run time by
+    /// [`Approximator::basis`], so a portable binary still uses the wide registers. The fused
+    /// multiply-adds are exactly those the portable code writes as `f64::mul_add` (Rust never
+    /// contracts `a * b + c` on its own), so the results are bit-identical to
+    /// [`Self::basis_portable`] (tested).
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn basis_avx2(&self, z: &[f64], psi: &mut [f64]) {
         if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes {
-            let mut zh = [0.0f64; MAX_BLOCKED_INPUTS];
-            let zh = self.normalised(z, &mut zh);
-            crate::avx2::blocked(&self.centres_c, zh, crate::avx2::Weights::None, psi);
+            let input = self.input(z);
+            crate::avx2::blocked(&self.centres_c, input, crate::avx2::Weights::None, psi);
             return;
         }
         self.basis_portable(z, psi);
@@ -299,15 +300,14 @@ impl RbfNetwork {
 
     /// [`Self::basis_dot_portable`] compiled for AVX2, as [`Self::basis_avx2`].
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn basis_dot_avx2(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
         if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes && theta.len() == self.nodes
         {
-            let mut zh = [0.0f64; MAX_BLOCKED_INPUTS];
-            let zh = self.normalised(z, &mut zh);
+            let input = self.input(z);
             return crate::avx2::blocked(
                 &self.centres_c,
-                zh,
+                input,
                 crate::avx2::Weights::Read(theta),
                 psi,
             );
@@ -317,7 +317,7 @@ impl RbfNetwork {
 
     /// [`Self::basis_dot_avx2`] with the weight update folded into the same pass.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn basis_dot_update_avx2(
         &self,
         theta: &mut [f64],
@@ -328,25 +328,25 @@ impl RbfNetwork {
     ) -> (f64, f64) {
         if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes && theta.len() == self.nodes
         {
-            let mut zh = [0.0f64; MAX_BLOCKED_INPUTS];
-            let zh = self.normalised(z, &mut zh);
             let weights = crate::avx2::Weights::Update(theta, a, c);
-            return crate::avx2::blocked(&self.centres_c, zh, weights, psi);
+            return crate::avx2::blocked(&self.centres_c, self.input(z), weights, psi);
         }
         let sums = self.basis_dot_portable(theta, z, psi);
         crate::approximator::update_weights(theta, psi, a, c);
         sums
     }
 
-    /// `ẑ_d = (Z_d − offset_d)/(scale_d w)` into the front of `buf`.
+    /// The kernel's view of an input `z`: `ẑ_d = (Z_d − offset_d)/(scale_d w)` is formed
+    /// inside the kernel.
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn normalised<'b>(&self, z: &[f64], buf: &'b mut [f64; MAX_BLOCKED_INPUTS]) -> &'b [f64] {
-        let n = self.inputs;
-        assert!(z.len() == n && n <= MAX_BLOCKED_INPUTS);
-        for d in 0..n {
-            buf[d] = (z[d] - self.offset[d]) * self.gain[d];
+    fn input<'b>(&'b self, z: &'b [f64]) -> crate::avx2::Input<'b> {
+        assert!(z.len() == self.inputs && self.inputs <= MAX_BLOCKED_INPUTS);
+        crate::avx2::Input {
+            z,
+            offset: &self.offset,
+            gain: &self.gain,
         }
-        &buf[..n]
     }
 
     /// The row-by-row loop of the first implementation (no blocks, no fused dot), kept as
@@ -411,7 +411,8 @@ impl Approximator for RbfNetwork {
     #[inline]
     fn basis(&self, z: &[f64], psi: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
             // SAFETY: `basis_avx2` only requires the AVX2 instruction set, detected just now
             // on this CPU (the detection is cached after the first call).
             #[allow(unsafe_code)]
@@ -428,7 +429,8 @@ impl Approximator for RbfNetwork {
     #[inline]
     fn basis_dot(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
             // SAFETY: `basis_dot_avx2` only requires the AVX2 instruction set, detected just
             // now on this CPU.
             #[allow(unsafe_code)]
@@ -449,7 +451,8 @@ impl Approximator for RbfNetwork {
         c: f64,
     ) -> (f64, f64) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
             // SAFETY: `basis_dot_update_avx2` only requires the AVX2 instruction set,
             // detected just now on this CPU.
             #[allow(unsafe_code)]

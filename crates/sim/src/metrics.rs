@@ -215,27 +215,42 @@ impl Observer for MetricsAccumulator {
         let y_d = s.y_d();
         let counts = s.t >= self.after;
         let mut any_sat = false;
-        for (i, a) in s.agents().enumerate() {
-            if counts {
-                let e = a.y - y_d;
-                self.max_err[i] = self.max_err[i].max(e.abs());
-                self.sum_sq[i] += e * e;
-                self.max_u_after = self.max_u_after.max(a.u.abs());
-            }
-            self.max_u = self.max_u.max(a.u.abs());
-            for (m, &v) in self.diag_max.iter_mut().zip(a.diagnostics) {
-                *m = m.max(v);
-            }
-            let eta = a.eta1();
-            self.eta_min = self.eta_min.min(eta);
-            self.eta_max = self.eta_max.max(eta);
-            if a.saturated {
-                any_sat = true;
-                self.sat += 1;
+        // Straight over each block's arrays (what `s.agents()` yields, agent by agent, without
+        // building the per-agent views): about half the instructions per agent-step.
+        let parity = (s.k % 2) as usize;
+        let mut first = 0;
+        for b in s.blocks {
+            let n = b.len;
+            let (y, u, sat) = (&b.y[parity][..n], &b.u[..n], &b.saturated[..n]);
+            let (eta, ne) = (&b.eta[parity], b.eta_dim);
+            let (diag, nd) = (&b.diag, b.diag_dim);
+            let max_err = &mut self.max_err[first..first + n];
+            let sum_sq = &mut self.sum_sq[first..first + n];
+            for j in 0..n {
+                let ua = u[j].abs();
                 if counts {
-                    self.sat_after += 1;
+                    let e = y[j] - y_d;
+                    max_err[j] = max_err[j].max(e.abs());
+                    sum_sq[j] += e * e;
+                    self.max_u_after = self.max_u_after.max(ua);
+                }
+                self.max_u = self.max_u.max(ua);
+                for (m, &v) in self.diag_max.iter_mut().zip(&diag[j * nd..(j + 1) * nd]) {
+                    *m = m.max(v);
+                }
+                // η₁, NaN for a plant without an internal state (as `AgentSample::eta1`).
+                let eta1 = if ne == 0 { f64::NAN } else { eta[j * ne] };
+                self.eta_min = self.eta_min.min(eta1);
+                self.eta_max = self.eta_max.max(eta1);
+                if sat[j] {
+                    any_sat = true;
+                    self.sat += 1;
+                    if counts {
+                        self.sat_after += 1;
+                    }
                 }
             }
+            first += n;
         }
         let n = s.followers() as u64;
         self.pairs += n;

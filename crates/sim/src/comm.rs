@@ -253,15 +253,16 @@ impl<'a> RingView<'a> {
 /// rows of a random graph's neighbours are scattered over the ring and would otherwise miss
 /// the cache one after the other.
 #[inline]
-pub(crate) fn prefetch_rows(
+/// `now` is `ring.slot(k)`, located once per pass by the caller.
+pub(crate) fn prefetch_rows<'a>(
     model: &CommModel,
     phase: usize,
     i: usize,
     k: u64,
-    ring: &RingView<'_>,
+    ring: &RingView<'a>,
+    now: &'a [f64],
 ) {
     let topo = &model.phases[phase].topology;
-    let now = ring.slot(k);
     for e in topo.offsets[i]..topo.offsets[i + 1] {
         synctrack_nn::prefetch(source_row(topo, e, k, ring, now));
     }
@@ -286,14 +287,17 @@ fn source_row<'a>(
 
 /// `out = Σ_j a_ij ỹ_j` for follower `i` at sample `k` under phase `phase`.
 /// `held` is this follower's slice of the hold-last-value buffer for the phase (links ×
-/// row_len), used only with packet loss.
+/// row_len), used only with packet loss. `now` is `ring.slot(k)`, located once per pass by
+/// the caller.
 #[inline]
-pub(crate) fn gather(
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn gather<'a>(
     model: &CommModel,
     phase: usize,
     i: usize,
     k: u64,
-    ring: &RingView<'_>,
+    ring: &RingView<'a>,
+    now: &'a [f64],
     held: &mut [f64],
     out: &mut [f64],
 ) {
@@ -304,7 +308,6 @@ pub(crate) fn gather(
     let rl = ring.row_len;
     match model.loss {
         None => {
-            let now = ring.slot(k);
             for e in range {
                 let src = source_row(topo, e, k, ring, now);
                 let a = topo.weights[e];

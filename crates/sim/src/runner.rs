@@ -445,7 +445,9 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
             slot_len,
             row_len: self.dims.rl,
         };
+        let now = view.slot(k);
         let ctx = Ctx {
+            now,
             plants: &self.plants,
             source: self.source,
             uses_model: self.uses_model,
@@ -483,6 +485,8 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
 }
 
 struct Ctx<'a, P, D> {
+    /// The ring's slot of sample k (`view.slot(k)`): every row this pass reads without delay.
+    now: &'a [f64],
     plants: &'a [P],
     source: ReferenceMode,
     uses_model: bool,
@@ -555,7 +559,7 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
         if ctx.prefetch && j + 2 < b.len {
             b.laws[j + 2].prefetch();
             if ctx.source == ReferenceMode::Neighbours {
-                prefetch_rows(ctx.comm, ctx.phase, gi + 2, ctx.k, &ctx.view);
+                prefetch_rows(ctx.comm, ctx.phase, gi + 2, ctx.k, &ctx.view, ctx.now);
             }
         }
         match ctx.source {
@@ -568,13 +572,14 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
                     gi,
                     ctx.k,
                     &ctx.view,
+                    ctx.now,
                     &mut b.held[ctx.phase][lo..hi],
                     &mut b.yr,
                 );
             }
-            ReferenceMode::Leader => b.yr.copy_from_slice(ctx.view.row(ctx.k, 0)),
+            ReferenceMode::Leader => b.yr.copy_from_slice(&ctx.now[..rl]),
         }
-        let row = ctx.view.row(ctx.k, gi + 1);
+        let row = &ctx.now[(gi + 1) * rl..][..rl];
         let obs = Observation {
             t: ctx.t,
             x: &row[..rho],

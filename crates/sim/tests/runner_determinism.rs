@@ -43,3 +43,26 @@ fn traces_are_identical_for_one_two_and_three_threads_and_any_block_size() {
     assert!(one == run_with_threads(3, 256), "3 threads differ");
     assert!(one == run_with_threads(2, 100), "block size 100 differs");
 }
+
+/// Teams of 1024 followers or more prefetch the next agents' state (a cache hint only). On a
+/// chain, follower i hears only follower i − 1, so the first six followers of a chain of 1100
+/// (which prefetches) must compute exactly what a chain of six (which does not) computes.
+#[test]
+fn the_prefetching_path_of_large_teams_changes_no_value() {
+    let first_six = |n: usize| {
+        let mut cfg = RunConfig::new(0.01, 40);
+        cfg.parallel_min_agents = usize::MAX;
+        let comm = CommModel::ideal(chain_topology(n));
+        let (trace, res) = run_recorded(double_integrator_team(n, None), comm, cfg);
+        res.unwrap();
+        let head = |s: &Vec<f64>| s.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        trace.agents[..6]
+            .iter()
+            .map(|a| (head(&a.y), head(&a.u), head(&a.s)))
+            .collect::<Vec<_>>()
+    };
+    let small = first_six(6);
+    // the run moves: a trace that stayed at its initial state would compare equal trivially
+    assert!(small[5].0.first() != small[5].0.last());
+    assert!(small == first_six(1100), "the first six followers differ");
+}

@@ -5,7 +5,8 @@
 //! - the paper scenario as a whole process (parse, simulate, write trace.csv and
 //!   summary.json), median of several runs, and its real-time factor;
 //! - the per-agent-step cost of the runner for N = 6, 100, 10⁴, 10⁵ followers on one thread
-//!   (random sparse DAGs with mean in-degree 3, the swarm scenario's team and graph), and on two
+//!   (random sparse DAGs with mean in-degree 3, the swarm scenario's team and graph; the median
+//!   of three alternated rounds over the four sizes, one with `--quick`), and on two
 //!   threads for the large teams, with the parallel efficiency and a check that one and two
 //!   threads give byte-identical outputs;
 //! - the bare cost of the basis evaluation plus the θ̂ update from the criterion bench
@@ -263,28 +264,62 @@ pub fn bench(opts: &Options) -> Result<()> {
         horizon / paper_wall
     );
 
-    // 2. Per-agent-step cost against N, one thread; two threads for the large teams.
+    // 2. Per-agent-step cost against N, one thread; two threads for the large teams. The
+    // one-thread runs go in alternated rounds (N = 6, 100, 10⁴, 10⁵, then again), and the
+    // medians are compared: one run per N is one sample of a shared machine, whose speed
+    // drifts by ±20 % over minutes (docs/performance.md).
     let budget = if opts.quick { 2e6 } else { 2e7 };
+    let rounds = if opts.quick { 1 } else { 3 };
+    let sizes = [6usize, 100, 10_000, 100_000];
+    let teams: Vec<(usize, usize, Value)> = sizes
+        .iter()
+        .map(|&n| {
+            let samples = ((budget / n as f64) as usize).clamp(50, 40_000);
+            (n, samples, team_scenario(&swarm, n, samples))
+        })
+        .collect();
+    let mut rates: Vec<Vec<f64>> = vec![Vec::new(); sizes.len()];
+    let mut last_run = Vec::new();
+    for round in 0..rounds {
+        last_run.clear();
+        for (i, (n, _, s)) in teams.iter().enumerate() {
+            let r = run(&bin, s, &out.join(format!("n{n}-t1")), Some(1))?;
+            rates[i].push(steps_per_s(&r));
+            if round + 1 == rounds {
+                last_run.push(r);
+            }
+        }
+    }
     let mut one_thread = Vec::new();
-    for n in [6usize, 100, 10_000, 100_000] {
-        let samples = ((budget / n as f64) as usize).clamp(50, 40_000);
-        let s = team_scenario(&swarm, n, samples);
-        let r = run(&bin, &s, &out.join(format!("n{n}-t1")), Some(1))?;
-        let rate = steps_per_s(&r);
-        one_thread.push((n, 1e9 / rate));
+    for (i, (n, samples, s)) in teams.iter().enumerate() {
+        let ns: Vec<f64> = rates[i].iter().map(|r| 1e9 / r).collect();
+        let med = median(ns.clone());
+        one_thread.push((*n, med));
+        let spread = if ns.len() > 1 {
+            let (lo, hi) = ns.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+            format!(
+                ", median of {} alternated rounds, {lo:.1}–{hi:.1}",
+                ns.len()
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             table,
-            "| runner, N = {n}, 1 thread ({samples} samples) | {:.1} ns per agent-step ({:.2e} agent-steps/s) |",
-            1e9 / rate,
-            rate
+            "| runner, N = {n}, 1 thread ({samples} samples) | {med:.1} ns per agent-step ({:.2e} agent-steps/s{spread}) |",
+            1e9 / med
         );
-        if n >= 10_000 && cpus >= 2 {
-            let r2 = run(&bin, &s, &out.join(format!("n{n}-t2")), Some(2))?;
+        if *n >= 10_000 && cpus >= 2 {
+            let r = &last_run[i];
+            let rate = steps_per_s(r);
+            let r2 = run(&bin, s, &out.join(format!("n{n}-t2")), Some(2))?;
             let rate2 = steps_per_s(&r2);
-            let same = outputs_equal(&r, &r2)?;
+            let same = outputs_equal(r, &r2)?;
             let _ = writeln!(
                 table,
-                "| runner, N = {n}, 2 threads | {:.1} ns per agent-step; parallel efficiency {:.0} %; outputs identical to 1 thread: {} |",
+                "| runner, N = {n}, 2 threads | {:.1} ns per agent-step; parallel efficiency {:.0} % (against the last 1-thread round); outputs identical to 1 thread: {} |",
                 1e9 / rate2,
                 100.0 * rate2 / rate / 2.0,
                 if same { "yes" } else { "**no**" }
@@ -302,7 +337,7 @@ pub fn bench(opts: &Options) -> Result<()> {
         / costs.iter().copied().fold(f64::INFINITY, f64::min);
     let _ = writeln!(
         table,
-        "| per-agent-step cost, max/min over N = 6 … 10⁵ (1 thread) | {flat:.2}× |"
+        "| per-agent-step cost, max/min over N = 6 … 10⁵ (1 thread, medians) | {flat:.2}× |"
     );
 
     // 3. The bare cost: basis + θ̂ update (criterion).

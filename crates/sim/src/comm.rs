@@ -248,91 +248,81 @@ impl<'a> RingView<'a> {
     }
 }
 
-/// Ask the cache for the broadcast rows that [`gather`] will read for follower `i` at sample
-/// `k` (a hint; no value changes). The runner calls it one agent ahead: on a large team the
-/// rows of a random graph's neighbours are scattered over the ring and would otherwise miss
-/// the cache one after the other.
-#[inline]
-/// `now` is `ring.slot(k)`, located once per pass by the caller.
-pub(crate) fn prefetch_rows<'a>(
-    model: &CommModel,
-    phase: usize,
-    i: usize,
-    k: u64,
-    ring: &RingView<'a>,
-    now: &'a [f64],
-) {
-    let topo = &model.phases[phase].topology;
-    for e in topo.offsets[i]..topo.offsets[i + 1] {
-        synctrack_nn::prefetch(source_row(topo, e, k, ring, now));
-    }
+/// What a pass at sample `k` reads of the broadcasts: the communication model under phase
+/// `phase`, the ring, and `now`, the ring's slot of sample `k` (`ring.slot(k)`, located once
+/// per pass), from which every link without delay reads.
+#[derive(Clone, Copy)]
+pub(crate) struct Incoming<'a> {
+    pub model: &'a CommModel,
+    pub phase: usize,
+    pub k: u64,
+    pub ring: RingView<'a>,
+    pub now: &'a [f64],
 }
 
-/// The row that link `e` delivers at sample `k`: from `now` (the slot of `k`) when the link
-/// has no delay, the common case, without locating the slot again.
-#[inline(always)]
-fn source_row<'a>(
-    topo: &Topology,
-    e: usize,
-    k: u64,
-    ring: &RingView<'a>,
-    now: &'a [f64],
-) -> &'a [f64] {
-    let src = topo.sources[e] as usize;
-    match topo.delays[e] {
-        0 => &now[src * ring.row_len..][..ring.row_len],
-        d => ring.row(k.saturating_sub(u64::from(d)), src),
+impl<'a> Incoming<'a> {
+    /// The row that link `e` delivers: from `now` when the link has no delay, the common
+    /// case, without locating the slot again.
+    #[inline(always)]
+    fn source_row(&self, topo: &Topology, e: usize) -> &'a [f64] {
+        let (src, rl) = (topo.sources[e] as usize, self.ring.row_len);
+        match topo.delays[e] {
+            0 => &self.now[src * rl..][..rl],
+            d => self.ring.row(self.k.saturating_sub(u64::from(d)), src),
+        }
     }
-}
 
-/// `out = Σ_j a_ij ỹ_j` for follower `i` at sample `k` under phase `phase`.
-/// `held` is this follower's slice of the hold-last-value buffer for the phase (links ×
-/// row_len), used only with packet loss. `now` is `ring.slot(k)`, located once per pass by
-/// the caller.
-#[inline]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn gather<'a>(
-    model: &CommModel,
-    phase: usize,
-    i: usize,
-    k: u64,
-    ring: &RingView<'a>,
-    now: &'a [f64],
-    held: &mut [f64],
-    out: &mut [f64],
-) {
-    let p = &model.phases[phase];
-    let topo = &p.topology;
-    let range = topo.offsets[i]..topo.offsets[i + 1];
-    out.iter_mut().for_each(|v| *v = 0.0);
-    let rl = ring.row_len;
-    match model.loss {
-        None => {
-            for e in range {
-                let src = source_row(topo, e, k, ring, now);
-                let a = topo.weights[e];
-                for (o, y) in out.iter_mut().zip(src) {
-                    *o += a * y;
+    /// Ask the cache for the broadcast rows that [`Incoming::gather`] will read for
+    /// follower `i` (a hint; no value changes). The runner calls it two agents ahead: on a
+    /// large team the rows of a random graph's neighbours are scattered over the ring and
+    /// would otherwise miss the cache one after the other.
+    #[inline]
+    pub fn prefetch_rows(&self, i: usize) {
+        let topo = &self.model.phases[self.phase].topology;
+        for e in topo.offsets[i]..topo.offsets[i + 1] {
+            synctrack_nn::prefetch(self.source_row(topo, e));
+        }
+    }
+
+    /// `out = Σ_j a_ij ỹ_j` for follower `i`. `held` is this follower's slice of the
+    /// hold-last-value buffer for the phase (links × row_len), used only with packet loss.
+    #[inline]
+    pub fn gather(&self, i: usize, held: &mut [f64], out: &mut [f64]) {
+        let (k, phase) = (self.k, self.phase);
+        let p = &self.model.phases[phase];
+        let topo = &p.topology;
+        let range = topo.offsets[i]..topo.offsets[i + 1];
+        out.iter_mut().for_each(|v| *v = 0.0);
+        let rl = self.ring.row_len;
+        match self.model.loss {
+            None => {
+                for e in range {
+                    let src = self.source_row(topo, e);
+                    let a = topo.weights[e];
+                    for (o, y) in out.iter_mut().zip(src) {
+                        *o += a * y;
+                    }
                 }
             }
-        }
-        Some(loss) => {
-            let base = topo.offsets[i];
-            for e in range {
-                let hold = &mut held[(e - base) * rl..][..rl];
-                let link_key = ((phase as u64) << 40) | e as u64;
-                let delivered = k == p.start
-                    || uniform(loss.seed, Stream::PacketLoss, link_key, k, 0) >= loss.probability;
-                if delivered {
-                    let src = ring.row(
-                        k.saturating_sub(u64::from(topo.delays[e])),
-                        topo.sources[e] as usize,
-                    );
-                    hold.copy_from_slice(src);
-                }
-                let a = topo.weights[e];
-                for (o, y) in out.iter_mut().zip(hold.iter()) {
-                    *o += a * y;
+            Some(loss) => {
+                let base = topo.offsets[i];
+                for e in range {
+                    let hold = &mut held[(e - base) * rl..][..rl];
+                    let link_key = ((phase as u64) << 40) | e as u64;
+                    let delivered = k == p.start
+                        || uniform(loss.seed, Stream::PacketLoss, link_key, k, 0)
+                            >= loss.probability;
+                    if delivered {
+                        let src = self.ring.row(
+                            k.saturating_sub(u64::from(topo.delays[e])),
+                            topo.sources[e] as usize,
+                        );
+                        hold.copy_from_slice(src);
+                    }
+                    let a = topo.weights[e];
+                    for (o, y) in out.iter_mut().zip(hold.iter()) {
+                        *o += a * y;
+                    }
                 }
             }
         }

@@ -27,7 +27,7 @@ use rayon::prelude::*;
 use synctrack_control::{ControlLaw, ModelValues, Observation, ReferenceMode};
 use synctrack_plant::Plant;
 
-use crate::comm::{CommModel, RingView, gather, prefetch_rows};
+use crate::comm::{CommModel, Incoming, RingView};
 use crate::error::{Divergence, SimError};
 use crate::integrate::{Integrator, Rhs, Scratch};
 use crate::noise::MeasurementNoise;
@@ -445,16 +445,21 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
             slot_len,
             row_len: self.dims.rl,
         };
-        let now = view.slot(k);
+        let incoming = Incoming {
+            model: &self.comm,
+            phase,
+            k,
+            now: view.slot(k),
+            ring: view,
+        };
         let ctx = Ctx {
-            now,
+            incoming,
             plants: &self.plants,
             source: self.source,
             uses_model: self.uses_model,
             comm: &self.comm,
             dist: &self.dist,
             cfg: &self.cfg,
-            view,
             phase,
             k,
             t,
@@ -485,15 +490,14 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
 }
 
 struct Ctx<'a, P, D> {
-    /// The ring's slot of sample k (`view.slot(k)`): every row this pass reads without delay.
-    now: &'a [f64],
+    /// The broadcasts this pass reads (the ring, and its slot of sample k).
+    incoming: Incoming<'a>,
     plants: &'a [P],
     source: ReferenceMode,
     uses_model: bool,
     comm: &'a CommModel,
     dist: &'a D,
     cfg: &'a RunConfig,
-    view: RingView<'a>,
     phase: usize,
     k: u64,
     t: f64,
@@ -554,32 +558,24 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
     let base = topo.offsets()[b.start];
     for j in 0..b.len {
         let gi = b.start + j;
-        // The next agent's law state and neighbour rows start loading while this one
+        // Agent j + 2's law state and neighbour rows start loading while this one
         // computes (docs/performance.md, "prefetch").
         if ctx.prefetch && j + 2 < b.len {
             b.laws[j + 2].prefetch();
             if ctx.source == ReferenceMode::Neighbours {
-                prefetch_rows(ctx.comm, ctx.phase, gi + 2, ctx.k, &ctx.view, ctx.now);
+                ctx.incoming.prefetch_rows(gi + 2);
             }
         }
         match ctx.source {
             ReferenceMode::Neighbours => {
                 let lo = (topo.offsets()[gi] - base) * rl;
                 let hi = (topo.offsets()[gi + 1] - base) * rl;
-                gather(
-                    ctx.comm,
-                    ctx.phase,
-                    gi,
-                    ctx.k,
-                    &ctx.view,
-                    ctx.now,
-                    &mut b.held[ctx.phase][lo..hi],
-                    &mut b.yr,
-                );
+                ctx.incoming
+                    .gather(gi, &mut b.held[ctx.phase][lo..hi], &mut b.yr);
             }
-            ReferenceMode::Leader => b.yr.copy_from_slice(&ctx.now[..rl]),
+            ReferenceMode::Leader => b.yr.copy_from_slice(&ctx.incoming.now[..rl]),
         }
-        let row = &ctx.now[(gi + 1) * rl..][..rl];
+        let row = &ctx.incoming.now[(gi + 1) * rl..][..rl];
         let obs = Observation {
             t: ctx.t,
             x: &row[..rho],

@@ -368,7 +368,7 @@ pub fn bench(opts: &Options) -> Result<()> {
                 table,
                 "| bare basis + θ̂ update, n = 10, l = 40 (criterion median) | {bare:.1} ns |"
             );
-            let paper_ns = 1e9 * median(inproc) / paper_steps;
+            let paper_ns = 1e9 * median(inproc.clone()) / paper_steps;
             let _ = writeln!(
                 table,
                 "| paper loop per agent-step / bare cost | {paper_ns:.1} ns / {bare:.1} ns = {:.2}× |",
@@ -393,6 +393,9 @@ pub fn bench(opts: &Options) -> Result<()> {
     // 4. The peers: the same algorithm in plain numpy and in numba (JIT excluded).
     let peer_h = if opts.quick { 2.0 } else { horizon };
     let ours = paper_wall * peer_h / horizon;
+    // The peers time their simulation loop only (no interpreter start, no output); the
+    // second ratio compares that with synctrack's own loop.
+    let ours_loop = median(inproc.clone()) * peer_h / horizon;
     let scaled = if opts.quick { ", scaled" } else { "" };
     for (label, file, module) in [
         ("plain numpy", "paper_numpy.py", "numpy"),
@@ -409,6 +412,11 @@ pub fn bench(opts: &Options) -> Result<()> {
                     table,
                     "| synctrack / {module} speed-up (whole process{scaled}) | {:.1}× |",
                     w / ours
+                );
+                let _ = writeln!(
+                    table,
+                    "| synctrack / {module} speed-up (simulation loops only{scaled}) | {:.1}× |",
+                    w / ours_loop
                 );
             }
             None => {

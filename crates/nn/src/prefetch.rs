@@ -4,9 +4,6 @@
 //! This lives here because it is the crate that may contain `unsafe` code (the basis kernel);
 //! the function itself is safe to call with any slice.
 
-/// Bytes per cache line on every x86-64 and the common AArch64 cores.
-const LINE: usize = 64;
-
 /// Hint that `data` will be read soon: one prefetch per cache line it touches, into every
 /// level of the cache. A hint only: it changes no value, never faults, and is a no-op on
 /// targets other than x86-64. Cost: one instruction per 64 bytes.
@@ -15,6 +12,8 @@ pub fn prefetch(data: &[f64]) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        /// Bytes per cache line on every x86-64 core.
+        const LINE: usize = 64;
         let start = data.as_ptr() as usize & !(LINE - 1);
         let end = data.as_ptr() as usize + std::mem::size_of_val(data);
         let mut at = start;

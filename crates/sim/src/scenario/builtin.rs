@@ -60,7 +60,7 @@ fn nn_error(prefix: &str, e: NnError) -> InvalidField {
 }
 
 /// `N` copies of one plant, refusing an `uncertainty` section the model has no use for.
-fn copies<P: Plant + Clone + 'static>(
+fn copies<P: Plant + 'static>(
     model: &str,
     plant: P,
     ctx: &PlantContext<'_>,

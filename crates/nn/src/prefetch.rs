@@ -6,7 +6,8 @@
 
 /// Hint that `data` will be read soon: one prefetch per cache line it touches, into every
 /// level of the cache. A hint only: it changes no value, never faults, and is a no-op on
-/// targets other than x86-64. Cost: one instruction per 64 bytes.
+/// targets other than x86-64. Cost: one instruction per 64 bytes. (Tested through the runner:
+/// `the_prefetching_path_of_large_teams_changes_no_value` in synctrack-sim.)
 #[inline(always)]
 pub fn prefetch(data: &[f64]) {
     #[cfg(target_arch = "x86_64")]
@@ -30,20 +31,4 @@ pub fn prefetch(data: &[f64]) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = data;
-}
-
-#[cfg(test)]
-mod tests {
-    use super::prefetch;
-
-    #[test]
-    fn changes_no_value_on_empty_unaligned_and_long_slices() {
-        let v: Vec<f64> = (0..1000).map(f64::from).collect();
-        let before = v.clone();
-        prefetch(&[]);
-        prefetch(&v[3..4]);
-        prefetch(&v[1..999]);
-        prefetch(&v);
-        assert_eq!(v, before);
-    }
 }

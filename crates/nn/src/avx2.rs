@@ -45,9 +45,11 @@ fn quad(s: &[f64], at: usize) -> &[f64; 4] {
     s[at..at + 4].try_into().unwrap()
 }
 
-/// The constants of [`crate::fastexp::exp_nonpos`] as four-lane rows: read from memory,
-/// they fold into the arithmetic instructions as operands instead of being broadcast into
-/// registers again for every call (there are more constants than registers).
+/// The constants of [`crate::fastexp::exp_nonpos`] as four-lane rows. LLVM sees their values
+/// and broadcasts each into a register where it is used (there are more constants than
+/// registers); [`exp_nonpos2`] shares each broadcast between the two registers of a block.
+/// (Hiding the table behind `std::hint::black_box` to keep them as memory operands cost
+/// more: 3,393 against 3,320 instructions per agent-step, docs/performance.md.)
 static K: [[f64; 4]; 16] = {
     let mut k = [[0.0; 4]; 16];
     let v = [
@@ -85,32 +87,40 @@ const Q0: usize = 4;
 const ONE: usize = 14;
 const XMIN: usize = 15;
 
-/// `exp(x)` in four lanes, exactly as [`crate::fastexp::exp_nonpos`] computes it.
+/// `exp(x)` in four lanes for each of the two registers of a block, exactly as
+/// [`crate::fastexp::exp_nonpos`] computes it. The two are formed step by step side by side,
+/// so that each constant is read into a register once for both.
 #[target_feature(enable = "avx2,fma")]
 #[inline]
-fn exp_nonpos(x: __m256d) -> __m256d {
-    let c = |i: usize| load(&K[i]);
+fn exp_nonpos2(x: [__m256d; 2], k: &[[f64; 4]; 16]) -> [__m256d; 2] {
+    let c = |i: usize| load(&k[i]);
     let (mul, add, sub, fma) = (_mm256_mul_pd, _mm256_add_pd, _mm256_sub_pd, _mm256_fmadd_pd);
-    let t = fma(x, c(LOG2E), c(SH));
-    let n = sub(t, c(SH));
-    let r = _mm256_fnmadd_pd(n, c(LO), _mm256_fnmadd_pd(n, c(HI), x));
-    let r2 = mul(r, r);
-    let r4 = mul(r2, r2);
-    let p01 = fma(c(Q0 + 1), r, c(Q0));
-    let p23 = fma(c(Q0 + 3), r, c(Q0 + 2));
-    let p45 = fma(c(Q0 + 5), r, c(Q0 + 4));
-    let p67 = fma(c(Q0 + 7), r, c(Q0 + 6));
-    let p89 = fma(c(Q0 + 9), r, c(Q0 + 8));
-    let a = fma(p23, r2, p01);
-    let b = fma(p67, r2, p45);
-    let q = fma(p89, mul(r4, r4), fma(b, r4, a));
-    let p = fma(r2, q, add(c(ONE), r));
-    let bits = _mm256_add_epi64(_mm256_castpd_si256(t), _mm256_set1_epi64x(1023));
-    let scale = _mm256_castsi256_pd(_mm256_slli_epi64::<52>(bits));
-    let y = mul(p, scale);
-    // lanes with x < X_MIN (ordered: NaN stays y, which is NaN) become 0
-    let below = _mm256_cmp_pd::<_CMP_LT_OQ>(x, c(XMIN));
-    _mm256_blendv_pd(y, _mm256_setzero_pd(), below)
+    let both = |f: &dyn Fn(usize) -> __m256d| [f(0), f(1)];
+    let (log2e, sh) = (c(LOG2E), c(SH));
+    let t = both(&|i| fma(x[i], log2e, sh));
+    let n = both(&|i| sub(t[i], sh));
+    let hi = c(HI);
+    let r = both(&|i| _mm256_fnmadd_pd(n[i], hi, x[i]));
+    let lo = c(LO);
+    let r = both(&|i| _mm256_fnmadd_pd(n[i], lo, r[i]));
+    let q9 = c(Q0 + 9);
+    let mut q = [q9, q9];
+    for j in (0..9).rev() {
+        let qj = c(Q0 + j);
+        q = both(&|i| fma(q[i], r[i], qj));
+    }
+    let one = c(ONE);
+    let p = both(&|i| fma(mul(r[i], r[i]), q[i], add(one, r[i])));
+    let bias = _mm256_set1_epi64x(1023);
+    let xmin = c(XMIN);
+    both(&|i| {
+        let bits = _mm256_add_epi64(_mm256_castpd_si256(t[i]), bias);
+        let scale = _mm256_castsi256_pd(_mm256_slli_epi64::<52>(bits));
+        let y = mul(p[i], scale);
+        // lanes with x < X_MIN (ordered: NaN stays y, which is NaN) become 0
+        let below = _mm256_cmp_pd::<_CMP_LT_OQ>(x[i], xmin);
+        _mm256_blendv_pd(y, _mm256_setzero_pd(), below)
+    })
 }
 
 /// What the pass does with the weights θ besides the basis.
@@ -237,11 +247,11 @@ fn blocked_n<const N: usize>(
             store((&mut theta[at..at + 4]).try_into().unwrap(), next);
         }
     };
+    let k = &K;
     let mut tail = [0.0f64; LANES];
     for (q, block) in centres.chunks_exact(n * LANES).enumerate() {
         let (acc0, acc1) = block_distances::<N>(block, &zb, zh);
-        let p0 = exp_nonpos(_mm256_xor_pd(acc0, neg));
-        let p1 = exp_nonpos(_mm256_xor_pd(acc1, neg));
+        let [p0, p1] = exp_nonpos2([_mm256_xor_pd(acc0, neg), _mm256_xor_pd(acc1, neg)], k);
         let base = q * LANES;
         if base + LANES <= l {
             // With the update, ψ's only use is inside this pass: it is not stored, which at

@@ -46,17 +46,13 @@ pub(crate) fn exp_nonpos(x: f64) -> f64 {
     let t = x.mul_add(std::f64::consts::LOG2_E, SHIFT);
     let n = t - SHIFT;
     let r = (-n).mul_add(LN2_LO, (-n).mul_add(LN2_HI, x));
-    // Estrin evaluation of q: short dependency chains, good for SIMD.
+    // Horner evaluation of q: one fused multiply-add per coefficient, each with a single
+    // constant operand (in the AVX2 kernel a memory operand, no register for it).
+    let mut q = Q[9];
+    for &qk in Q[..9].iter().rev() {
+        q = q.mul_add(r, qk);
+    }
     let r2 = r * r;
-    let r4 = r2 * r2;
-    let p01 = Q[1].mul_add(r, Q[0]);
-    let p23 = Q[3].mul_add(r, Q[2]);
-    let p45 = Q[5].mul_add(r, Q[4]);
-    let p67 = Q[7].mul_add(r, Q[6]);
-    let p89 = Q[9].mul_add(r, Q[8]);
-    let a = p23.mul_add(r2, p01);
-    let b = p67.mul_add(r2, p45);
-    let q = p89.mul_add(r4 * r4, b.mul_add(r4, a));
     let p = r2.mul_add(q, 1.0 + r);
     // Low bits of t hold n + 2^51; shifting by 52 keeps the low 12 bits of n + 1023, the
     // biased exponent of 2^n (n ∈ [-1021, 1023] whenever the result is kept).

@@ -136,9 +136,76 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
         self.s
     }
 
-    /// Steps 1–2 of a sample: Z into its buffer, and s.
+    /// Steps 1–2 of a sample: Z into its buffer, and s. The usual small sizes (ρ ≤ 4,
+    /// dim η ≤ 1) run a copy compiled for them ([`Self::prepare_fixed`]): the same operations
+    /// in the same order, without the loop set-up of unknown lengths (about 100 instructions
+    /// per agent-step of the paper scenario, docs/performance.md).
     #[inline(always)]
     fn prepare(&mut self, obs: &Observation<'_>) -> f64 {
+        macro_rules! fixed {
+            ($(($r:literal, $m:literal)),*) => {
+                match (self.gains.rho, self.gains.internal_dim) {
+                    $(($r, $m)
+                        if obs.x.len() == $r
+                            && obs.eta.len() == $m
+                            && obs.reference.len() > $r
+                            && self.gains.lambda.len() == $r - 1 =>
+                    {
+                        return self.prepare_fixed::<$r, $m, { $r - 1 }>(obs)
+                    })*
+                    _ => {}
+                }
+            };
+        }
+        fixed!(
+            (1, 0),
+            (1, 1),
+            (2, 0),
+            (2, 1),
+            (3, 0),
+            (3, 1),
+            (4, 0),
+            (4, 1)
+        );
+        self.prepare_any(obs)
+    }
+
+    /// [`Self::prepare`] for `ρ = R`, `dim η = M` (`LM = R − 1` gains λ), lengths checked by
+    /// the caller.
+    #[inline(always)]
+    fn prepare_fixed<const R: usize, const M: usize, const LM: usize>(
+        &mut self,
+        obs: &Observation<'_>,
+    ) -> f64 {
+        let x: &[f64; R] = obs.x.try_into().expect("length checked by prepare");
+        let eta: &[f64; M] = obs.eta.try_into().expect("length checked by prepare");
+        let r: &[f64; R] = obs.reference[..R]
+            .try_into()
+            .expect("length checked by prepare");
+        let lambda: &[f64; LM] = self.gains.lambda[..]
+            .try_into()
+            .expect("checked by prepare");
+        let (_, z, _) = split(&mut self.buf, self.l);
+        let (zx, rest) = z.split_at_mut(R);
+        let (zeta, rest) = rest.split_at_mut(M);
+        let (zbar, zref) = rest.split_at_mut(R);
+        zx.copy_from_slice(x);
+        zeta.copy_from_slice(eta);
+        for ((d, &x), &r) in zbar.iter_mut().zip(x).zip(r) {
+            *d = x - r;
+        }
+        zref[0] = obs.reference[R];
+        lambda
+            .iter()
+            .zip(zbar.iter())
+            .map(|(l, z)| l * z)
+            .sum::<f64>()
+            + zbar[R - 1]
+    }
+
+    /// [`Self::prepare`] for any sizes.
+    #[inline(always)]
+    fn prepare_any(&mut self, obs: &Observation<'_>) -> f64 {
         let gains = &*self.gains;
         let (rho, m) = (gains.rho, gains.internal_dim);
         debug_assert_eq!(obs.x.len(), rho, "x must have ρ entries");
@@ -398,4 +465,80 @@ fn split(buf: &mut [f64], l: usize) -> (&mut [f64], &mut [f64], &mut [f64]) {
     let (theta, rest) = buf.split_at_mut(l);
     let (z, psi) = rest.split_at_mut(rest.len() - l);
     (theta, z, psi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::SyncLawParams;
+
+    /// ψ = 0: only the input Z and s matter here.
+    struct Zero(usize);
+    impl Approximator for Zero {
+        fn input_dim(&self) -> usize {
+            self.0
+        }
+        fn num_basis(&self) -> usize {
+            1
+        }
+        fn basis(&self, _z: &[f64], psi: &mut [f64]) {
+            psi[0] = 0.0;
+        }
+    }
+
+    /// The sizes compiled for (`prepare_fixed`) and one that is not (ρ = 5, dim η = 2) give,
+    /// bit for bit, what the loops over any size (`prepare_any`) give, on values whose sums
+    /// round (so a changed order of operations would show).
+    #[test]
+    fn fixed_size_prepare_matches_the_general_one_bit_for_bit() {
+        // Λ from (p + 1)^(ρ−1), Hurwitz for every ρ.
+        let binomial = |r: usize| -> Vec<f64> {
+            let mut c = vec![1.0];
+            for _ in 1..r {
+                let mut next = vec![1.0; c.len() + 1];
+                for j in 1..c.len() {
+                    next[j] = c[j - 1] + c[j];
+                }
+                c = next;
+            }
+            c[..c.len() - 1].iter().map(|v| v * 1.1).collect()
+        };
+        for (rho, m) in [(1, 0), (1, 1), (2, 1), (3, 0), (4, 1), (5, 2)] {
+            let p = SyncLawParams {
+                lambda: binomial(rho),
+                k: 1.0,
+                gamma1: 1.0,
+                sigma1: 0.1,
+                gamma2: 1.0,
+                sigma2: 0.1,
+                u_max: f64::INFINITY,
+                control_direction: 1.0,
+                discretisation: Default::default(),
+                variant: Default::default(),
+            };
+            let valid = p.validate().unwrap();
+            let nn = Arc::new(Zero(2 * rho + m + 1));
+            let mut a = SyncLaw::new(&valid, Arc::clone(&nn), m).unwrap();
+            let mut b = a.clone();
+            let v = |i: usize| 0.1 + (i as f64) * std::f64::consts::PI / 7.0;
+            let x: Vec<f64> = (0..rho).map(v).collect();
+            let eta: Vec<f64> = (0..m).map(|i| v(i + 10)).collect();
+            let reference: Vec<f64> = (0..=rho).map(|i| v(i + 20).sqrt()).collect();
+            let obs = Observation {
+                t: 0.0,
+                x: &x,
+                eta: &eta,
+                reference: &reference,
+            };
+            let (sa, sb) = (a.prepare(&obs), b.prepare_any(&obs));
+            assert_eq!(sa.to_bits(), sb.to_bits(), "ρ = {rho}, m = {m}: s");
+            let bits = |z: &[f64]| z.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(a.nn_input()),
+                bits(b.nn_input()),
+                "ρ = {rho}, m = {m}: Z"
+            );
+            assert!(sa.is_finite() && sa != 0.0);
+        }
+    }
 }

@@ -608,9 +608,8 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
             continue;
         }
         let x = &mut b.x[j * n..(j + 1) * n];
-        // Kept so that a blow-up inside the step can be explained (`staged_violation`):
-        // about 30 instructions per agent-step (callgrind, docs/performance.md).
-        b.prev.copy_from_slice(x);
+        // Kept so that a blow-up inside the step can be explained (`staged_violation`).
+        copy_small(&mut b.prev, x);
         let plant = &ctx.plants[gi];
         let sys = Driven {
             plant,
@@ -656,6 +655,24 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
             };
             b.failure = Some((gi, reason));
         }
+    }
+}
+
+/// `dst.copy_from_slice(src)` without a call into libc's `memcpy` for the few values of a
+/// plant state: 4 to 8 values are two overlapping four-value moves (the `memcpy` call cost
+/// about 44 instructions per agent-step, callgrind, docs/performance.md).
+#[inline(always)]
+fn copy_small(dst: &mut [f64], src: &[f64]) {
+    let n = src.len();
+    assert_eq!(dst.len(), n, "copy_small: lengths differ");
+    if (4..=8).contains(&n) {
+        let head: &[f64; 4] = src[..4].try_into().expect("n >= 4");
+        let tail: &[f64; 4] = src[n - 4..].try_into().expect("n >= 4");
+        let (head, tail) = (*head, *tail);
+        dst[..4].copy_from_slice(&head);
+        dst[n - 4..].copy_from_slice(&tail);
+    } else {
+        dst.copy_from_slice(src);
     }
 }
 
@@ -874,4 +891,20 @@ fn check_diagnostic_names(names: &[String]) -> Result<(), SimError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::copy_small;
+
+    /// Every length, including the overlapping-move lengths 4 to 8, copies exactly.
+    #[test]
+    fn copy_small_copies_every_length() {
+        for n in 0..12 {
+            let src: Vec<f64> = (0..n).map(|i| i as f64 + 0.5).collect();
+            let mut dst = vec![f64::NAN; n];
+            copy_small(&mut dst, &src);
+            assert_eq!(dst, src, "n = {n}");
+        }
+    }
 }

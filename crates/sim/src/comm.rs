@@ -292,8 +292,24 @@ impl<'a> Incoming<'a> {
         let p = &self.model.phases[phase];
         let topo = &p.topology;
         let range = topo.offsets[i]..topo.offsets[i + 1];
-        out.iter_mut().for_each(|v| *v = 0.0);
         let rl = self.ring.row_len;
+        if self.model.loss.is_none() && out.len() == rl {
+            // Rows of up to 8 values (ρ ≤ 7) run a copy compiled for their length: the same
+            // sums in the same order, without the loop set-up of an unknown length.
+            macro_rules! fixed {
+                ($($n:literal)*) => {
+                    match rl {
+                        $($n => {
+                            let out: &mut [f64; $n] = out.try_into().expect("length checked");
+                            return self.gather_fixed::<$n>(topo, range, out);
+                        })*
+                        _ => {}
+                    }
+                };
+            }
+            fixed!(1 2 3 4 5 6 7 8);
+        }
+        out.iter_mut().for_each(|v| *v = 0.0);
         match self.model.loss {
             None => {
                 for e in range {
@@ -329,6 +345,27 @@ impl<'a> Incoming<'a> {
     }
 }
 
+impl Incoming<'_> {
+    /// [`Incoming::gather`] without packet loss for rows of `N` values.
+    #[inline(always)]
+    fn gather_fixed<const N: usize>(
+        &self,
+        topo: &Topology,
+        range: std::ops::Range<usize>,
+        out: &mut [f64; N],
+    ) {
+        let mut acc = [0.0; N];
+        for e in range {
+            let src: &[f64; N] = self.source_row(topo, e).try_into().expect("rows of N");
+            let a = topo.weights[e];
+            for (o, y) in acc.iter_mut().zip(src) {
+                *o += a * y;
+            }
+        }
+        *out = acc;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -346,6 +383,44 @@ mod tests {
             (1, 6),
         ];
         Topology::from_edges(6, &e.map(|(a, b)| (a, b, 1.0))).unwrap()
+    }
+
+    /// Without loss, rows of every length (those compiled for, 1 to 8, and longer ones) sum
+    /// to `Σ_j a_ij y_j` in source order, bit for bit.
+    #[test]
+    fn gather_sums_the_weighted_rows_for_every_row_length() {
+        let model = CommModel::ideal(paper());
+        let topo = &model.phases()[0].topology;
+        for rl in 1..=10 {
+            let now: Vec<f64> = (0..7 * rl).map(|v| (v as f64 * 0.37).sin() / 3.0).collect();
+            let view = RingView {
+                before: &[],
+                after: &[],
+                write_slot: 0,
+                depth: 1,
+                slot_len: 7 * rl,
+                row_len: rl,
+            };
+            let incoming = Incoming {
+                model: &model,
+                phase: 0,
+                k: 0,
+                ring: view,
+                now: &now,
+            };
+            for i in 0..6 {
+                let mut out = vec![f64::NAN; rl];
+                incoming.gather(i, &mut [], &mut out);
+                let mut want = vec![0.0; rl];
+                for (src, a, _) in topo.in_links(i) {
+                    for m in 0..rl {
+                        want[m] += a * now[src * rl + m];
+                    }
+                }
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&out), bits(&want), "row length {rl}, follower {i}");
+            }
+        }
     }
 
     #[test]

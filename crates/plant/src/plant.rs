@@ -138,8 +138,21 @@ impl<P: Plant + ?Sized> Plant for std::sync::Arc<P> {
     }
 }
 
+/// Whether every entry of `x` is finite, without a branch per entry: `v · 0` is `±0` for a
+/// finite `v` and NaN for an infinite or NaN one, and a sum with a NaN in it is NaN. (The
+/// runner checks every state and output row at every sample; this is about a third of the
+/// instructions of a scan that stops at the first non-finite entry.)
+#[inline]
+pub fn all_finite(x: &[f64]) -> bool {
+    x.iter().fold(0.0, |acc, &v| acc + v * 0.0) == 0.0
+}
+
 /// Report the first non-finite entry of `x`, if any (the default envelope).
+#[inline]
 pub fn first_non_finite(x: &[f64]) -> Option<EnvelopeViolation> {
+    if all_finite(x) {
+        return None;
+    }
     x.iter()
         .position(|v| !v.is_finite())
         .map(|index| EnvelopeViolation {
@@ -190,3 +203,35 @@ impl fmt::Display for EnvelopeViolation {
 }
 
 impl std::error::Error for EnvelopeViolation {}
+
+#[cfg(test)]
+mod tests {
+    use super::{all_finite, first_non_finite};
+
+    /// The branch-free test agrees with `f64::is_finite` entry by entry, at the extremes of
+    /// the finite range and with a non-finite value in every position.
+    #[test]
+    fn all_finite_agrees_with_is_finite() {
+        let finite = [
+            0.0,
+            -0.0,
+            1.5,
+            -f64::MAX,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ];
+        assert!(all_finite(&finite) && all_finite(&[]));
+        assert!(first_non_finite(&finite).is_none());
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            for at in 0..finite.len() {
+                let mut x = finite;
+                x[at] = bad;
+                assert!(!all_finite(&x), "{bad} at {at}");
+                assert_eq!(first_non_finite(&x).map(|v| v.index), Some(at));
+            }
+        }
+        // Infinities of both signs do not cancel.
+        assert!(!all_finite(&[f64::INFINITY, f64::NEG_INFINITY]));
+    }
+}

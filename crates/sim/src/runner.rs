@@ -535,6 +535,9 @@ fn check<P: Plant>(plant: &P, x: &[f64], row: &[f64]) -> Option<String> {
     if let Some(v) = plant.envelope_violation(x) {
         return Some(v.to_string());
     }
+    if synctrack_plant::all_finite(row) {
+        return None;
+    }
     row.iter()
         .position(|v| !v.is_finite())
         .map(|m| format!("output derivative y^({m}) is {}", row[m]))

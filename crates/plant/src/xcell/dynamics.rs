@@ -6,7 +6,7 @@ use num_dual::DualNum;
 
 use super::XCell50;
 use crate::auto::ControlAffineSystem;
-use crate::plant::{EnvelopeViolation, Limit, Plant, first_non_finite};
+use crate::plant::{EnvelopeViolation, Limit, Plant, all_finite, first_non_finite};
 use crate::trig;
 
 /// Quantities shared by the output derivatives and the normal form.
@@ -81,9 +81,35 @@ impl XCell50 {
         (b, g)
     }
 
-    /// The envelope check shared by the [`Plant`] and [`ControlAffineSystem`] impls.
+    /// The envelope check shared by the [`Plant`] and [`ControlAffineSystem`] impls: a
+    /// branch-light test that a state is inside, inlined into the runner's per-sample check,
+    /// and the report of what is outside only when it is not (about 70 instructions per
+    /// agent-step less, docs/performance.md). `None` from the test implies `None` from the
+    /// report: each comparison is the report's, negated, on finite values.
     #[inline]
     fn check_envelope(&self, x: &[f64]) -> Option<EnvelopeViolation> {
+        let e = &self.params.envelope;
+        let inside = x.len() == 5
+            && all_finite(x)
+            && x[2] > e.rotor_speed_min
+            && x[2] <= e.rotor_speed_max
+            && x[3] >= e.pitch_min
+            && x[3] <= e.pitch_max
+            && x[0] >= e.altitude_min
+            && x[0] <= e.altitude_max
+            && x[1].abs() <= e.vertical_speed_max
+            && x[4].abs() <= e.pitch_rate_max;
+        if inside {
+            None
+        } else {
+            self.envelope_report(x)
+        }
+    }
+
+    /// What of `x` is outside the envelope, in the order the checks are documented.
+    #[cold]
+    #[inline(never)]
+    fn envelope_report(&self, x: &[f64]) -> Option<EnvelopeViolation> {
         if let Some(mut v) = first_non_finite(x) {
             v.quantity = Self::label_cow(v.index);
             return Some(v);

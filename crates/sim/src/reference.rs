@@ -83,8 +83,37 @@ impl Sinusoid {
     /// Value at `t`.
     #[inline]
     pub fn at(&self, t: f64) -> f64 {
-        self.offset + self.amplitude * (self.frequency * t + self.phase).sin()
+        self.offset + self.amplitude * sin_memo(self.frequency * t + self.phase)
     }
+}
+
+/// `x.sin()`, remembered for the last two arguments of this thread. The leader's filter asks
+/// for `h_ref` five times per sample at three distinct times (the broadcast at `t`, then RK4's
+/// stages at `t`, `t + h/2` twice and `t + h`), so two of every five libm calls are repeats
+/// (about 150 instructions per sample, docs/performance.md). The memo is keyed on the
+/// argument's bits and returns libm's own result, so no value changes.
+#[inline]
+fn sin_memo(x: f64) -> f64 {
+    use std::cell::Cell;
+    thread_local! {
+        // (argument bits, sin) of the last two arguments, the most recent first; NaN bits
+        // never match a key (a NaN argument is computed each time, and gives NaN).
+        static MEMO: Cell<[(u64, f64); 2]> = const { Cell::new([(u64::MAX, f64::NAN); 2]) };
+    }
+    let key = x.to_bits();
+    MEMO.with(|m| {
+        let [a, b] = m.get();
+        if a.0 == key {
+            a.1
+        } else if b.0 == key {
+            m.set([b, a]);
+            b.1
+        } else {
+            let v = x.sin();
+            m.set([(key, v), a]);
+            v
+        }
+    })
 }
 
 /// The all-pole filter `gain / (s^ρ + a_{ρ−1} s^{ρ−1} + … + a_0)` driven by a [`Sinusoid`],
@@ -193,6 +222,20 @@ mod tests {
         for k in 0..steps {
             rk4_advance(&ReferenceRhs(f), k as f64 * dt, dt, 1, z, &mut w);
         }
+    }
+
+    /// The memo gives libm's `sin` bit for bit, through repeats, alternations and evictions.
+    #[test]
+    fn sin_memo_returns_libm_sin() {
+        let xs = [
+            0.1, 0.1, 0.2, 0.1, 0.3, 0.3, 0.2, -0.0, 0.0, 40.0005, 1e300, 0.2,
+        ];
+        for x in xs {
+            assert_eq!(super::sin_memo(x).to_bits(), x.sin().to_bits(), "x = {x}");
+        }
+        assert!(super::sin_memo(f64::NAN).is_nan());
+        // u64::MAX is a NaN pattern: the empty slots are never taken for an argument.
+        assert!(super::sin_memo(f64::from_bits(u64::MAX)).is_nan());
     }
 
     #[test]

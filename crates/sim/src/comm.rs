@@ -286,11 +286,9 @@ impl<'a> Incoming<'a> {
 
     /// `out = Σ_j a_ij ỹ_j` for follower `i`. `held` is this follower's slice of the
     /// hold-last-value buffer for the phase (links × row_len), used only with packet loss.
-    #[inline]
+    #[inline(always)]
     pub fn gather(&self, i: usize, held: &mut [f64], out: &mut [f64]) {
-        let (k, phase) = (self.k, self.phase);
-        let p = &self.model.phases[phase];
-        let topo = &p.topology;
+        let topo = &self.model.phases[self.phase].topology;
         let range = topo.offsets[i]..topo.offsets[i + 1];
         let rl = self.ring.row_len;
         if self.model.loss.is_none() && out.len() == rl {
@@ -309,6 +307,17 @@ impl<'a> Incoming<'a> {
             }
             fixed!(1 2 3 4 5 6 7 8);
         }
+        self.gather_general(i, held, out);
+    }
+
+    /// [`Incoming::gather`] for packet loss and for rows of more than 8 values.
+    #[inline(never)]
+    fn gather_general(&self, i: usize, held: &mut [f64], out: &mut [f64]) {
+        let (k, phase) = (self.k, self.phase);
+        let p = &self.model.phases[phase];
+        let topo = &p.topology;
+        let range = topo.offsets[i]..topo.offsets[i + 1];
+        let rl = self.ring.row_len;
         out.iter_mut().for_each(|v| *v = 0.0);
         match self.model.loss {
             None => {

@@ -530,13 +530,23 @@ fn measure<P: Plant>(
 }
 
 /// The plant's envelope (non-finite entries included), then the broadcast row's finiteness.
-#[inline]
+/// The test is inlined into the step; the message is built out of line, only on a failure.
+#[inline(always)]
 fn check<P: Plant>(plant: &P, x: &[f64], row: &[f64]) -> Option<String> {
-    if let Some(v) = plant.envelope_violation(x) {
-        return Some(v.to_string());
+    match plant.envelope_violation(x) {
+        None if synctrack_plant::all_finite(row) => None,
+        v => check_report(v, row),
     }
-    if synctrack_plant::all_finite(row) {
-        return None;
+}
+
+#[cold]
+#[inline(never)]
+fn check_report(
+    violation: Option<synctrack_plant::EnvelopeViolation>,
+    row: &[f64],
+) -> Option<String> {
+    if let Some(v) = violation {
+        return Some(v.to_string());
     }
     row.iter()
         .position(|v| !v.is_finite())

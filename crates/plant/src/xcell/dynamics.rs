@@ -30,7 +30,7 @@ struct Terms {
 }
 
 impl XCell50 {
-    #[inline]
+    #[inline(always)]
     fn terms(&self, x: &[f64]) -> Terms {
         let a = &self.a;
         let (z2, z3, z4, z5) = (x[1], x[2], x[3], x[4]);
@@ -63,7 +63,7 @@ impl XCell50 {
     }
 
     /// `(b, g)` from the terms at `x` (shared with the output derivatives).
-    #[inline]
+    #[inline(always)]
     fn normal_form_with(&self, x: &[f64], t: &Terms) -> (f64, f64) {
         let a = &self.a;
         let (z2, z3, z4, z5) = (x[1], x[2], x[3], x[4]);

@@ -514,7 +514,7 @@ struct Ctx<'a, P, D> {
 const PREFETCH_MIN_FOLLOWERS: usize = 1024;
 
 /// Measure plant `x` with last input `u_prev` into a broadcast row; returns y.
-#[inline]
+#[inline(always)]
 fn measure<P: Plant>(
     plant: &P,
     x: &[f64],

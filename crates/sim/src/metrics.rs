@@ -235,9 +235,7 @@ impl Observer for MetricsAccumulator {
                     self.max_u_after = self.max_u_after.max(ua);
                 }
                 self.max_u = self.max_u.max(ua);
-                for (m, &v) in self.diag_max.iter_mut().zip(&diag[j * nd..(j + 1) * nd]) {
-                    *m = m.max(v);
-                }
+                max_into(&mut self.diag_max, &diag[j * nd..(j + 1) * nd]);
                 // η₁, NaN for a plant without an internal state (as `AgentSample::eta1`).
                 let eta1 = if ne == 0 { f64::NAN } else { eta[j * ne] };
                 self.eta_min = self.eta_min.min(eta1);
@@ -261,6 +259,61 @@ impl Observer for MetricsAccumulator {
         if any_sat {
             self.first_sat.get_or_insert(s.t);
             self.last_sat = Some(s.t);
+        }
+    }
+}
+
+/// `m[i] = m[i].max(v[i])` over the shorter of the two, compiled for the usual one to four
+/// diagnostics of a law (the paper law has two): without the loop set-up of an unknown length,
+/// about 30 instructions per agent-step less (callgrind, docs/performance.md).
+#[inline(always)]
+fn max_into(m: &mut [f64], v: &[f64]) {
+    #[inline(always)]
+    fn fixed<const K: usize>(m: &mut [f64], v: &[f64]) -> bool {
+        match (<&mut [f64; K]>::try_from(m), <&[f64; K]>::try_from(v)) {
+            (Ok(m), Ok(v)) => {
+                for i in 0..K {
+                    m[i] = m[i].max(v[i]);
+                }
+                true
+            }
+            _ => false,
+        }
+    }
+    let done = fixed::<2>(&mut *m, v)
+        || fixed::<1>(&mut *m, v)
+        || fixed::<3>(&mut *m, v)
+        || fixed::<4>(&mut *m, v);
+    if !done {
+        for (a, &b) in m.iter_mut().zip(v) {
+            *a = a.max(b);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::max_into;
+
+    /// Every length, equal or not (the shorter one counts), and NaN entries (ignored by
+    /// `f64::max`), give what the plain loop gives.
+    #[test]
+    fn max_into_matches_the_plain_loop() {
+        for lm in 0..6 {
+            for lv in 0..6 {
+                let m0: Vec<f64> = (0..lm).map(|i| i as f64 - 2.0).collect();
+                let v: Vec<f64> = (0..lv)
+                    .map(|i| if i == 1 { f64::NAN } else { 2.5 - i as f64 })
+                    .collect();
+                let mut want = m0.clone();
+                for (a, &b) in want.iter_mut().zip(&v) {
+                    *a = a.max(b);
+                }
+                let mut got = m0.clone();
+                max_into(&mut got, &v);
+                let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "lengths {lm}, {lv}");
+            }
         }
     }
 }

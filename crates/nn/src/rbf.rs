@@ -331,6 +331,20 @@ impl RbfNetwork {
             let weights = crate::avx2::Weights::Update(theta, a, c);
             return crate::avx2::blocked(&self.centres_c, self.input(z), weights, psi);
         }
+        self.basis_dot_update_portable(theta, z, psi, a, c)
+    }
+
+    /// The portable fused pass and update, out of line: the dispatched path's frame stays
+    /// small.
+    #[inline(never)]
+    fn basis_dot_update_portable(
+        &self,
+        theta: &mut [f64],
+        z: &[f64],
+        psi: &mut [f64],
+        a: f64,
+        c: f64,
+    ) -> (f64, f64) {
         let sums = self.basis_dot_portable(theta, z, psi);
         crate::approximator::update_weights(theta, psi, a, c);
         sums
@@ -458,9 +472,7 @@ impl Approximator for RbfNetwork {
             #[allow(unsafe_code)]
             return unsafe { self.basis_dot_update_avx2(theta, z, psi, a, c) };
         }
-        let sums = self.basis_dot_portable(theta, z, psi);
-        crate::approximator::update_weights(theta, psi, a, c);
-        sums
+        self.basis_dot_update_portable(theta, z, psi, a, c)
     }
 
     /// `grad[k * n + d] = ∂ψ_k/∂Z_d = −2 ψ_k (Ẑ_d − c_kd) / (w² scale_d)`.

@@ -41,8 +41,9 @@ pub struct SyncLaw<A: Approximator + ?Sized> {
     s: f64,
     /// ‖θ̂‖ at the last `control` call (before adaptation), a diagnostic.
     theta_norm: f64,
-    /// Exponential discretisation: `(T, e^{−γ2σ2T}, (1 − e^{−γ2σ2T})/σ2, e^{−γ1σ1T},
-    /// (1 − e^{−γ1σ1T})/σ1)` for the last period seen.
+    /// `(T, a2, b2, a1, b1)` of [`Self::step_coefficients`] for the last period seen: for the
+    /// exponential discretisation `(T, e^{−γ2σ2T}, (1 − e^{−γ2σ2T})/σ2, e^{−γ1σ1T},
+    /// (1 − e^{−γ1σ1T})/σ1)`, for Euler `(T, 1 − Tγ2σ2, Tγ2, 1 − Tγ1σ1, Tγ1)`.
     exp_cache: [f64; 5],
 }
 
@@ -204,7 +205,7 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     }
 
     /// [`Self::prepare`] for any sizes.
-    #[inline(always)]
+    #[inline(never)]
     fn prepare_any(&mut self, obs: &Observation<'_>) -> f64 {
         let gains = &*self.gains;
         let (rho, m) = (gains.rho, gains.internal_dim);
@@ -259,30 +260,33 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     /// φ̂ ← a1 φ̂ + b1 s²/2.
     #[inline]
     fn step_coefficients(&mut self, dt: f64) -> (f64, f64, f64, f64) {
-        match self.gains.discretisation {
-            Discretisation::Euler => (
-                1.0 - dt * self.gains.gamma2 * self.gains.sigma2,
-                dt * self.gains.gamma2,
-                1.0 - dt * self.gains.gamma1 * self.gains.sigma1,
-                dt * self.gains.gamma1,
-            ),
-            Discretisation::Exponential => {
-                if self.exp_cache[0] != dt {
+        // Formed once per sample period (the runner's is fixed), then read back.
+        if self.exp_cache[0] != dt {
+            let g = &*self.gains;
+            self.exp_cache = match g.discretisation {
+                Discretisation::Euler => [
+                    dt,
+                    1.0 - dt * g.gamma2 * g.sigma2,
+                    dt * g.gamma2,
+                    1.0 - dt * g.gamma1 * g.sigma1,
+                    dt * g.gamma1,
+                ],
+                Discretisation::Exponential => {
                     // 1 − e^{−x} = −expm1(−x), accurate for small x.
-                    let x2 = self.gains.gamma2 * self.gains.sigma2 * dt;
-                    let x1 = self.gains.gamma1 * self.gains.sigma1 * dt;
-                    self.exp_cache = [
+                    let x2 = g.gamma2 * g.sigma2 * dt;
+                    let x1 = g.gamma1 * g.sigma1 * dt;
+                    [
                         dt,
                         (-x2).exp(),
-                        -(-x2).exp_m1() / self.gains.sigma2,
+                        -(-x2).exp_m1() / g.sigma2,
                         (-x1).exp(),
-                        -(-x1).exp_m1() / self.gains.sigma1,
-                    ];
+                        -(-x1).exp_m1() / g.sigma1,
+                    ]
                 }
-                let c = self.exp_cache;
-                (c[1], c[2], c[3], c[4])
-            }
+            };
         }
+        let c = self.exp_cache;
+        (c[1], c[2], c[3], c[4])
     }
 }
 

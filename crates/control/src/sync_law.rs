@@ -139,7 +139,7 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
 
     /// Steps 1–2 of a sample: Z into its buffer, and s. The usual small sizes (ρ ≤ 4,
     /// dim η ≤ 1) run a copy compiled for them ([`Self::prepare_fixed`]): the same operations
-    /// in the same order, without the loop set-up of unknown lengths (about 100 instructions
+    /// in the same order, without the loop set-up of unknown lengths (about 45 instructions
     /// per agent-step of the paper scenario, docs/performance.md).
     #[inline(always)]
     fn prepare(&mut self, obs: &Observation<'_>) -> f64 {

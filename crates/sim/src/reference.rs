@@ -96,8 +96,9 @@ impl Sinusoid {
 fn sin_memo(x: f64) -> f64 {
     use std::cell::Cell;
     thread_local! {
-        // (argument bits, sin) of the last two arguments, the most recent first; NaN bits
-        // never match a key (a NaN argument is computed each time, and gives NaN).
+        // (argument bits, sin) of the last two arguments, the most recent first. The empty
+        // slots hold a NaN pattern and NaN: only a NaN argument can match them, and its sine
+        // is NaN too.
         static MEMO: Cell<[(u64, f64); 2]> = const { Cell::new([(u64::MAX, f64::NAN); 2]) };
     }
     let key = x.to_bits();

@@ -83,7 +83,7 @@ impl XCell50 {
 
     /// The envelope check shared by the [`Plant`] and [`ControlAffineSystem`] impls: a
     /// branch-light test that a state is inside, inlined into the runner's per-sample check,
-    /// and the report of what is outside only when it is not (about 70 instructions per
+    /// and the report of what is outside only when it is not (about 55 instructions per
     /// agent-step less, docs/performance.md). `None` from the test implies `None` from the
     /// report: each comparison is the report's, negated, on finite values.
     #[inline]

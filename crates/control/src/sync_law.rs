@@ -138,9 +138,9 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     }
 
     /// Steps 1–2 of a sample: Z into its buffer, and s. The usual small sizes (ρ ≤ 4,
-    /// dim η ≤ 1) run a copy compiled for them ([`Self::prepare_fixed`]): the same operations
-    /// in the same order, without the loop set-up of unknown lengths (about 45 instructions
-    /// per agent-step of the paper scenario, docs/performance.md).
+    /// dim η ≤ 1) run a copy compiled for them ([`Self::prepare_sized`]): the same operations
+    /// in the same order, without most of the loop set-up of unknown lengths (about 35
+    /// instructions per agent-step of the paper scenario, docs/performance.md).
     #[inline(always)]
     fn prepare(&mut self, obs: &Observation<'_>) -> f64 {
         macro_rules! fixed {
@@ -152,7 +152,7 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
                             && obs.reference.len() > $r
                             && self.gains.lambda.len() == $r - 1 =>
                     {
-                        return self.prepare_fixed::<$r, $m, { $r - 1 }>(obs)
+                        return self.prepare_sized(obs, $r, $m)
                     })*
                     _ => {}
                 }
@@ -171,44 +171,18 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
         self.prepare_any(obs)
     }
 
-    /// [`Self::prepare`] for `ρ = R`, `dim η = M` (`LM = R − 1` gains λ), lengths checked by
-    /// the caller.
-    #[inline(always)]
-    fn prepare_fixed<const R: usize, const M: usize, const LM: usize>(
-        &mut self,
-        obs: &Observation<'_>,
-    ) -> f64 {
-        let x: &[f64; R] = obs.x.try_into().expect("length checked by prepare");
-        let eta: &[f64; M] = obs.eta.try_into().expect("length checked by prepare");
-        let r: &[f64; R] = obs.reference[..R]
-            .try_into()
-            .expect("length checked by prepare");
-        let lambda: &[f64; LM] = self.gains.lambda[..]
-            .try_into()
-            .expect("checked by prepare");
-        let (_, z, _) = split(&mut self.buf, self.l);
-        let (zx, rest) = z.split_at_mut(R);
-        let (zeta, rest) = rest.split_at_mut(M);
-        let (zbar, zref) = rest.split_at_mut(R);
-        zx.copy_from_slice(x);
-        zeta.copy_from_slice(eta);
-        for ((d, &x), &r) in zbar.iter_mut().zip(x).zip(r) {
-            *d = x - r;
-        }
-        zref[0] = obs.reference[R];
-        lambda
-            .iter()
-            .zip(zbar.iter())
-            .map(|(l, z)| l * z)
-            .sum::<f64>()
-            + zbar[R - 1]
-    }
-
-    /// [`Self::prepare`] for any sizes.
+    /// [`Self::prepare`] for any sizes, out of line.
     #[inline(never)]
     fn prepare_any(&mut self, obs: &Observation<'_>) -> f64 {
+        let (rho, m) = (self.gains.rho, self.gains.internal_dim);
+        self.prepare_sized(obs, rho, m)
+    }
+
+    /// [`Self::prepare`]'s work for `ρ = rho`, `dim η = m`. Inlined with constant sizes (after
+    /// the length checks of [`Self::prepare`]), its loops compile to straight-line code.
+    #[inline(always)]
+    fn prepare_sized(&mut self, obs: &Observation<'_>, rho: usize, m: usize) -> f64 {
         let gains = &*self.gains;
-        let (rho, m) = (gains.rho, gains.internal_dim);
         debug_assert_eq!(obs.x.len(), rho, "x must have ρ entries");
         debug_assert_eq!(obs.eta.len(), m, "η has the wrong dimension");
         debug_assert_eq!(
@@ -490,9 +464,9 @@ mod tests {
         }
     }
 
-    /// The sizes compiled for (`prepare_fixed`) and one that is not (ρ = 5, dim η = 2) give,
-    /// bit for bit, what the loops over any size (`prepare_any`) give, on values whose sums
-    /// round (so a changed order of operations would show).
+    /// The sizes compiled for (`prepare_sized` with constant sizes) and one that is not
+    /// (ρ = 5, dim η = 2) give, bit for bit, what the call for any size (`prepare_any`) gives,
+    /// on values whose sums round (so a mixed-up size or order would show).
     #[test]
     fn fixed_size_prepare_matches_the_general_one_bit_for_bit() {
         // Λ from (p + 1)^(ρ−1), Hurwitz for every ρ.

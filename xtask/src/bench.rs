@@ -253,10 +253,11 @@ pub fn bench(opts: &Options) -> Result<()> {
         1e3 * walls.iter().copied().fold(f64::INFINITY, f64::min),
         1e3 * walls.iter().copied().fold(0.0, f64::max)
     );
+    let paper_loop = median(inproc);
     let _ = writeln!(
         table,
         "| paper scenario, simulation loop only (median) | {:.1} ms |",
-        1e3 * median(inproc.clone())
+        1e3 * paper_loop
     );
     let _ = writeln!(
         table,
@@ -368,7 +369,7 @@ pub fn bench(opts: &Options) -> Result<()> {
                 table,
                 "| bare basis + θ̂ update, n = 10, l = 40 (criterion median) | {bare:.1} ns |"
             );
-            let paper_ns = 1e9 * median(inproc.clone()) / paper_steps;
+            let paper_ns = 1e9 * paper_loop / paper_steps;
             let _ = writeln!(
                 table,
                 "| paper loop per agent-step / bare cost | {paper_ns:.1} ns / {bare:.1} ns = {:.2}× |",
@@ -395,7 +396,7 @@ pub fn bench(opts: &Options) -> Result<()> {
     let ours = paper_wall * peer_h / horizon;
     // The peers time their simulation loop only (no interpreter start, no output); the
     // second ratio compares that with synctrack's own loop.
-    let ours_loop = median(inproc.clone()) * peer_h / horizon;
+    let ours_loop = paper_loop * peer_h / horizon;
     let scaled = if opts.quick { ", scaled" } else { "" };
     for (label, file, module) in [
         ("plain numpy", "paper_numpy.py", "numpy"),

@@ -92,8 +92,8 @@ const XMIN: usize = 15;
 /// so that each constant is read into a register once for both.
 #[target_feature(enable = "avx2,fma")]
 #[inline]
-fn exp_nonpos2(x: [__m256d; 2], k: &[[f64; 4]; 16]) -> [__m256d; 2] {
-    let c = |i: usize| load(&k[i]);
+fn exp_nonpos2(x: [__m256d; 2]) -> [__m256d; 2] {
+    let c = |i: usize| load(&K[i]);
     let (mul, add, sub, fma) = (_mm256_mul_pd, _mm256_add_pd, _mm256_sub_pd, _mm256_fmadd_pd);
     let both = |f: &dyn Fn(usize) -> __m256d| [f(0), f(1)];
     let (log2e, sh) = (c(LOG2E), c(SH));
@@ -247,11 +247,10 @@ fn blocked_n<const N: usize>(
             store((&mut theta[at..at + 4]).try_into().unwrap(), next);
         }
     };
-    let k = &K;
     let mut tail = [0.0f64; LANES];
     for (q, block) in centres.chunks_exact(n * LANES).enumerate() {
         let (acc0, acc1) = block_distances::<N>(block, &zb, zh);
-        let [p0, p1] = exp_nonpos2([_mm256_xor_pd(acc0, neg), _mm256_xor_pd(acc1, neg)], k);
+        let [p0, p1] = exp_nonpos2([_mm256_xor_pd(acc0, neg), _mm256_xor_pd(acc1, neg)]);
         let base = q * LANES;
         if base + LANES <= l {
             // With the update, ψ's only use is inside this pass: it is not stored, which at

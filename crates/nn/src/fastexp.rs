@@ -47,7 +47,7 @@ pub(crate) fn exp_nonpos(x: f64) -> f64 {
     let n = t - SHIFT;
     let r = (-n).mul_add(LN2_LO, (-n).mul_add(LN2_HI, x));
     // Horner evaluation of q: one fused multiply-add per coefficient, each with a single
-    // constant operand (in the AVX2 kernel a memory operand, no register for it).
+    // constant operand (Estrin's pairs needed two, and register copies in the AVX2 kernel).
     let mut q = Q[9];
     for &qk in Q[..9].iter().rev() {
         q = q.mul_add(r, qk);

@@ -539,6 +539,8 @@ fn check<P: Plant>(plant: &P, x: &[f64], row: &[f64]) -> Option<String> {
     }
 }
 
+/// The message of a failed [`check`]: the envelope violation, or the first non-finite entry
+/// of the broadcast row.
 #[cold]
 #[inline(never)]
 fn check_report(

@@ -19,7 +19,7 @@ use std::arch::x86_64::{
     __m256d, _CMP_LT_OQ, _mm256_add_epi64, _mm256_add_pd, _mm256_blendv_pd, _mm256_castpd_si256,
     _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_fmadd_pd, _mm256_fnmadd_pd, _mm256_loadu_pd,
     _mm256_mul_pd, _mm256_set1_epi64x, _mm256_set1_pd, _mm256_setzero_pd, _mm256_slli_epi64,
-    _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd,
+    _mm256_storeu_pd, _mm256_sub_pd,
 };
 
 use crate::fastexp::{LN2_HI, LN2_LO, Q, SHIFT, X_MIN};
@@ -135,27 +135,35 @@ pub(crate) enum Weights<'a> {
     Update(&'a mut [f64], f64, f64),
 }
 
-/// The raw NN input and its normalisation: `ẑ_d = (z_d − offset_d) · gain_d`, formed inside
-/// the kernel (into registers for up to 12 inputs) instead of into a buffer first.
+/// The raw NN input and its normalisation: `ẑ'_d = (z_d − offset_d) · gain_d − shift_d`,
+/// formed inside the kernel (into registers for up to 12 inputs) instead of into a buffer
+/// first.
 #[derive(Clone, Copy)]
 pub(crate) struct Input<'a> {
     pub z: &'a [f64],
     pub offset: &'a [f64],
     pub gain: &'a [f64],
+    pub shift: &'a [f64],
+}
+
+/// The centres in the blocked layout (`n · LANES` values per block, `⌈l / LANES⌉` blocks)
+/// and `−|c'_k|²` per centre, padded to whole blocks.
+#[derive(Clone, Copy)]
+pub(crate) struct Table<'a> {
+    pub centres: &'a [f64],
+    pub neg_norm: &'a [f64],
 }
 
 /// ψ into `psi` and, with weights, `(θᵀψ, ‖θ‖²)` in the order of [`crate::dot_and_norm2`]
-/// (and their update, [`Weights::Update`]).
-/// `input` gives the normalised inputs `(Z_d − offset_d)/(scale_d w)` (at most
-/// `MAX_BLOCKED_INPUTS`), `centres` the blocked layout (`n · LANES` values per block,
-/// `⌈l / LANES⌉` blocks).
+/// (and their update, [`Weights::Update`]). The exponent of centre `k` is the expanded
+/// `(−|ẑ'|² − |c'_k|²) + Σ_d 2ẑ'_d c'_kd` of `RbfNetwork::exponents`: one fused multiply-add
+/// per input and register, with the centres read as memory operands.
 ///
 /// Networks of up to 12 inputs run a copy of the kernel compiled for their exact input count:
-/// the loop over the inputs is unrolled and the broadcast inputs stay in registers across the
-/// blocks. Wider ones run the same kernel with a loop.
+/// the loop over the inputs is unrolled. Wider ones run the same kernel with a loop.
 #[target_feature(enable = "avx2,fma")]
 pub(crate) fn blocked(
-    centres: &[f64],
+    table: Table<'_>,
     input: Input<'_>,
     theta: Weights<'_>,
     psi: &mut [f64],
@@ -163,132 +171,203 @@ pub(crate) fn blocked(
     macro_rules! fixed {
         ($($n:literal)*) => {
             match input.z.len() {
-                $($n => blocked_n::<$n>(centres, input, theta, psi),)*
-                _ => blocked_n::<0>(centres, input, theta, psi),
+                $($n => blocked_n::<$n>(table, input, theta, psi),)*
+                _ => blocked_n::<0>(table, input, theta, psi),
             }
         };
     }
     fixed!(1 2 3 4 5 6 7 8 9 10 11 12)
 }
 
-/// Squared distances of one block of [`LANES`] centres: `N` inputs broadcast in `zb`, or
-/// (`N = 0`) any number, broadcast as they are read from `zh`.
+/// The prepared input of one evaluation: `2ẑ'_d` broadcast (`N` of them in `ub`) or, for
+/// `N = 0`, as values in `uh`; and `−|ẑ'|²` broadcast.
+struct Prepared<'a, const N: usize> {
+    ub: [__m256d; N],
+    uh: &'a [f64],
+    neg: __m256d,
+}
+
+/// The exponents of one block of [`LANES`] centres, in two registers.
 #[target_feature(enable = "avx2,fma")]
 #[inline]
-fn block_distances<const N: usize>(
-    block: &[f64],
-    zb: &[__m256d; N],
-    zh: &[f64],
-) -> (__m256d, __m256d) {
-    let (mut acc0, mut acc1) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-    let mut step = |zv: __m256d, row: &[f64]| {
-        let e0 = _mm256_sub_pd(zv, load(quad(row, 0)));
-        let e1 = _mm256_sub_pd(zv, load(quad(row, 4)));
-        acc0 = _mm256_fmadd_pd(e0, e0, acc0);
-        acc1 = _mm256_fmadd_pd(e1, e1, acc1);
+fn block_exponents<const N: usize>(block: &[f64], nc: &[f64], x: &Prepared<'_, N>) -> [__m256d; 2] {
+    let nc: &[f64; LANES] = nc.try_into().unwrap();
+    let (lo, hi) = nc.split_at(4);
+    let mut acc0 = _mm256_add_pd(x.neg, load(lo.try_into().unwrap()));
+    let mut acc1 = _mm256_add_pd(x.neg, load(hi.try_into().unwrap()));
+    let mut step = |uv: __m256d, row: &[f64]| {
+        acc0 = _mm256_fmadd_pd(uv, load(quad(row, 0)), acc0);
+        acc1 = _mm256_fmadd_pd(uv, load(quad(row, 4)), acc1);
     };
     if N == 0 {
-        for (&zd, row) in zh.iter().zip(block.chunks_exact(LANES)) {
-            step(_mm256_set1_pd(zd), row);
+        for (&ud, row) in x.uh.iter().zip(block.chunks_exact(LANES)) {
+            step(_mm256_set1_pd(ud), row);
         }
     } else {
         assert!(block.len() == N * LANES);
         for d in 0..N {
-            step(zb[d], &block[d * LANES..d * LANES + LANES]);
+            step(x.ub[d], &block[d * LANES..d * LANES + LANES]);
         }
     }
-    (acc0, acc1)
+    [acc0, acc1]
+}
+
+/// The exponents of one block of [`LANES`] centres, then their `exp`.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn block_exp<const N: usize>(block: &[f64], nc: &[f64], x: &Prepared<'_, N>) -> [__m256d; 2] {
+    exp_nonpos2(block_exponents(block, nc, x))
 }
 
 /// [`blocked`] for `N` inputs (`N = 0`: any number).
 #[target_feature(enable = "avx2,fma")]
 #[inline]
 fn blocked_n<const N: usize>(
-    centres: &[f64],
+    table: Table<'_>,
     input: Input<'_>,
-    mut weights: Weights<'_>,
+    weights: Weights<'_>,
     psi: &mut [f64],
 ) -> (f64, f64) {
-    let Input { z, offset, gain } = input;
+    let Input {
+        z,
+        offset,
+        gain,
+        shift,
+    } = input;
     let (n, l) = (z.len(), psi.len());
-    assert!(offset.len() == n && gain.len() == n && n <= MAX_BLOCKED_INPUTS);
-    let mut zb = [_mm256_setzero_pd(); N];
-    let mut zh_buf = [0.0f64; MAX_BLOCKED_INPUTS];
-    if N == 0 {
-        for d in 0..n {
-            zh_buf[d] = (z[d] - offset[d]) * gain[d];
-        }
-    } else {
+    assert!(offset.len() == n && gain.len() == n && shift.len() == n && n <= MAX_BLOCKED_INPUTS);
+    assert!(table.centres.len() == l.div_ceil(LANES) * n * LANES);
+    assert!(table.neg_norm.len() == l.div_ceil(LANES) * LANES);
+    let mut ub = [_mm256_setzero_pd(); N];
+    let mut u_buf = [0.0f64; MAX_BLOCKED_INPUTS];
+    let mut sum = 0.0f64;
+    for d in 0..n {
+        let zh = (z[d] - offset[d]) * gain[d] - shift[d];
+        sum = zh.mul_add(zh, sum);
+        u_buf[d] = 2.0 * zh;
+    }
+    if N != 0 {
         for d in 0..N {
-            zb[d] = _mm256_set1_pd((z[d] - offset[d]) * gain[d]);
+            ub[d] = _mm256_set1_pd(u_buf[d]);
         }
     }
-    let zh = &zh_buf[..n];
-    let neg = _mm256_set1_pd(-0.0);
-    let (a, c) = match weights {
-        Weights::Update(_, a, c) => (a, c),
-        _ => (0.0, 0.0),
+    let x = Prepared {
+        ub,
+        uh: &u_buf[..n],
+        neg: _mm256_set1_pd(-sum),
     };
+    match weights {
+        Weights::None => pass::<N, NONE>(table, &x, &[], &mut [], 0.0, 0.0, psi),
+        Weights::Read(theta) => pass::<N, READ>(table, &x, theta, &mut [], 0.0, 0.0, psi),
+        Weights::Update(theta, a, c) => pass::<N, UPDATE>(table, &x, &[], theta, a, c, psi),
+    }
+}
+
+/// The modes of [`pass`]: the basis only, with the reductions of θ, with them and θ's update.
+const NONE: u8 = 0;
+const READ: u8 = 1;
+const UPDATE: u8 = 2;
+
+/// The pass over the blocks, compiled for one mode `M` (no branch on the mode inside it):
+/// θ is `theta_r` for [`READ`], `theta_w` for [`UPDATE`].
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn pass<const N: usize, const M: u8>(
+    table: Table<'_>,
+    x: &Prepared<'_, N>,
+    theta_r: &[f64],
+    theta_w: &mut [f64],
+    a: f64,
+    c: f64,
+    psi: &mut [f64],
+) -> (f64, f64) {
+    let (n, l) = (x.uh.len(), psi.len());
+    let full = l / LANES;
     let (av, cv) = (_mm256_set1_pd(a), _mm256_set1_pd(c));
     let (mut dot, mut nrm) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-    // The block's share of the reductions over the quad of θ at `at`, and its update.
-    let mut quad_of = |weights: &mut Weights<'_>, at: usize, p: __m256d| match weights {
-        Weights::None => {}
-        Weights::Read(theta) => {
-            let t = load(quad(theta, at));
-            dot = _mm256_add_pd(dot, _mm256_mul_pd(t, p));
-            nrm = _mm256_add_pd(nrm, _mm256_mul_pd(t, t));
-        }
-        Weights::Update(theta, ..) => {
-            let t = load(quad(theta, at));
-            dot = _mm256_add_pd(dot, _mm256_mul_pd(t, p));
-            nrm = _mm256_add_pd(nrm, _mm256_mul_pd(t, t));
-            let next = _mm256_add_pd(_mm256_mul_pd(av, t), _mm256_mul_pd(cv, p));
-            store((&mut theta[at..at + 4]).try_into().unwrap(), next);
-        }
+    let mut reduce = |t: __m256d, p: __m256d| {
+        dot = _mm256_add_pd(dot, _mm256_mul_pd(t, p));
+        nrm = _mm256_add_pd(nrm, _mm256_mul_pd(t, t));
     };
-    let mut tail = [0.0f64; LANES];
-    for (q, block) in centres.chunks_exact(n * LANES).enumerate() {
-        let (acc0, acc1) = block_distances::<N>(block, &zb, zh);
-        let [p0, p1] = exp_nonpos2([_mm256_xor_pd(acc0, neg), _mm256_xor_pd(acc1, neg)]);
-        let base = q * LANES;
-        if base + LANES <= l {
-            // With the update, ψ's only use is inside this pass: it is not stored, which at
-            // large N saves the memory traffic of ψ's cache lines (docs/performance.md).
-            if !matches!(weights, Weights::Update(..)) {
-                let out: &mut [f64; LANES] = (&mut psi[base..base + LANES]).try_into().unwrap();
+    let update = |t: __m256d, p: __m256d| _mm256_add_pd(_mm256_mul_pd(av, t), _mm256_mul_pd(cv, p));
+    let blocks = table.centres[..full * n * LANES]
+        .chunks_exact(n * LANES)
+        .zip(table.neg_norm[..full * LANES].chunks_exact(LANES));
+    match M {
+        NONE => {
+            for ((block, nc), out) in blocks.zip(psi.chunks_exact_mut(LANES)) {
+                let [p0, p1] = block_exp(block, nc, x);
                 let (lo, hi) = out.split_at_mut(4);
                 store(lo.try_into().unwrap(), p0);
                 store(hi.try_into().unwrap(), p1);
             }
-            quad_of(&mut weights, base, p0);
-            quad_of(&mut weights, base + 4, p1);
-        } else {
-            let (lo, hi) = tail.split_at_mut(4);
-            store(lo.try_into().unwrap(), p0);
-            store(hi.try_into().unwrap(), p1);
-            let valid = l - base;
-            psi[base..].copy_from_slice(&tail[..valid]);
-            if valid >= 4 {
-                quad_of(&mut weights, base, p0);
+        }
+        READ => {
+            let blocks = blocks.zip(psi.chunks_exact_mut(LANES));
+            for (((block, nc), out), t) in blocks.zip(theta_r.chunks_exact(LANES)) {
+                let [p0, p1] = block_exp(block, nc, x);
+                let (lo, hi) = out.split_at_mut(4);
+                store(lo.try_into().unwrap(), p0);
+                store(hi.try_into().unwrap(), p1);
+                reduce(load(quad(t, 0)), p0);
+                reduce(load(quad(t, 4)), p1);
+            }
+        }
+        _ => {
+            // With the update, ψ's only use is inside this pass: it is not stored, which at
+            // large N saves the memory traffic of ψ's cache lines (docs/performance.md).
+            for ((block, nc), t) in blocks.zip(theta_w.chunks_exact_mut(LANES)) {
+                let [p0, p1] = block_exp(block, nc, x);
+                let (lo, hi) = t.split_at_mut(4);
+                let (lo, hi): (&mut [f64; 4], &mut [f64; 4]) =
+                    (lo.try_into().unwrap(), hi.try_into().unwrap());
+                let (t0, t1) = (load(lo), load(hi));
+                reduce(t0, p0);
+                reduce(t1, p1);
+                store(lo, update(t0, p0));
+                store(hi, update(t1, p1));
+            }
+        }
+    }
+    // A partial last block: ψ stored through a buffer; its first quad, when whole, joins the
+    // reductions (and the update).
+    let base = full * LANES;
+    if base < l {
+        let [p0, p1] = block_exp(
+            &table.centres[full * n * LANES..],
+            &table.neg_norm[base..],
+            x,
+        );
+        let mut tail = [0.0f64; LANES];
+        let (lo, hi) = tail.split_at_mut(4);
+        store(lo.try_into().unwrap(), p0);
+        store(hi.try_into().unwrap(), p1);
+        psi[base..].copy_from_slice(&tail[..l - base]);
+        if l - base >= 4 {
+            if M == READ {
+                reduce(load(quad(theta_r, base)), p0);
+            } else if M == UPDATE {
+                let q: &mut [f64; 4] = (&mut theta_w[base..base + 4]).try_into().unwrap();
+                let t0 = load(q);
+                reduce(t0, p0);
+                store(q, update(t0, p0));
             }
         }
     }
     // The quads above cover θ up to `rest`; the last `l % 4` are done one by one, with the
     // reductions formed before the update, as everywhere else.
     let rest = l - l % 4;
-    let theta: &mut [f64] = match weights {
-        Weights::None => return (0.0, 0.0),
-        Weights::Read(theta) => {
-            return finish(dot, nrm, &theta[rest..], &psi[rest..]);
+    match M {
+        READ => finish(dot, nrm, &theta_r[rest..], &psi[rest..]),
+        UPDATE => {
+            let sums = finish(dot, nrm, &theta_w[rest..], &psi[rest..]);
+            for (t, &p) in theta_w[rest..].iter_mut().zip(&psi[rest..]) {
+                *t = a * *t + c * p;
+            }
+            sums
         }
-        Weights::Update(theta, ..) => theta,
-    };
-    let sums = finish(dot, nrm, &theta[rest..], &psi[rest..]);
-    for (t, &p) in theta[rest..].iter_mut().zip(&psi[rest..]) {
-        *t = a * *t + c * p;
+        _ => (0.0, 0.0),
     }
-    sums
 }
 
 /// The four lanes of the reductions summed as [`crate::dot_and_norm2`] sums them, then the

@@ -10,19 +10,24 @@ use crate::{Approximator, NnError};
 /// afterwards, `Send + Sync`, meant to be shared by all agents in an `Arc`.
 ///
 /// # Memory layout of the hot path
-/// The centres are kept twice: row-major `l × n` in normalised units (for inspection,
-/// [`RbfNetwork::centre`]) and, for evaluation, transposed and pre-divided by `w`
-/// (`n` contiguous rows of `l`). [`Approximator::basis`] then runs, for each input `d`,
-/// one straight loop over all centres, `acc_k ← fma(e, e, acc_k)`, `e = ẑ_d − c_kd / w`, with
-/// `ẑ_d = (Z_d − offset_d) / (scale_d w)` computed once, and finishes with a vectorised
-/// `exp(−acc_k)`. No allocation, no branches in the inner loops. That row-by-row loop is now
-/// the path for networks of more than 64 inputs and the reference of the tests. The hot path is
-/// a third copy of the centres, in blocks of 8 (`centres_c`). For each block the
-/// distances accumulate in registers over the inputs, then `exp`, then (for
-/// [`Approximator::basis_dot`]) the block's share of θᵀψ and ‖θ‖². With AVX2 and FMA this
-/// runs in intrinsics, chosen at run time. The sums are formed in the same order, and the
-/// squared distances and `exp` use fused multiply-adds (`f64::mul_add`) on every path, so
-/// every path is bit-identical (tested).
+/// The centres are kept three times: row-major `l × n` in normalised units (for inspection,
+/// [`RbfNetwork::centre`]); transposed, divided by `w` and shifted by their mean `m`
+/// (`n` contiguous rows of `l`, `c'_kd = c_kd / w − m_d`), for the row-by-row loop that
+/// networks of more than 64 inputs take and the tests use as the reference; and the same in
+/// blocks of 8 centres (`centres_c`), for the hot path.
+///
+/// # The exponent
+/// Every path forms `−|Ẑ − c_k|²/w²` in the expanded form
+/// `(−|ẑ'|² − |c'_k|²) + Σ_d 2ẑ'_d c'_kd`, with `ẑ'_d = (Z_d − offset_d)/(scale_d w) − m_d`
+/// and `|c'_k|²` computed once at construction: one fused multiply-add per input and centre
+/// (`f64::mul_add`, inputs in order), where the subtraction form needs a subtraction and a
+/// fused multiply-add. Its rounding error is a few `ε (|ẑ'|² + |c'_k|²)` instead of a few
+/// `ε |ẑ − c_k|²`; the shift by the mean keeps `|c'_k|²` as small as the spread of the
+/// centres allows (tested against the closed form, also for centres far from the origin).
+/// Then a vectorised `exp` ([`crate::fastexp`]) and, for [`Approximator::basis_dot`], the
+/// block's share of θᵀψ and ‖θ‖², in the same pass. With AVX2 and FMA this runs in
+/// intrinsics, chosen at run time; every path forms the same sums in the same order, so every
+/// path is bit-identical (tested).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RbfNetwork {
     inputs: usize,
@@ -37,9 +42,16 @@ pub struct RbfNetwork {
     /// `1 / (scale_d · width)`.
     gain: Vec<f64>,
     /// The same as `centres_t`, in blocks of [`LANES`] centres: block `q` holds, for each
-    /// input `d`, the [`LANES`] values `c_kd / w` of centres `k = q·LANES ..`, the last block
-    /// padded with zeros (padded lanes are computed and dropped).
+    /// input `d`, the [`LANES`] values `c_kd / w − m_d` of centres `k = q·LANES ..`, the last
+    /// block padded with zeros (padded lanes are computed and dropped).
     centres_c: Vec<f64>,
+    /// `m_d`: the mean over the centres of `c_kd / w`. The hot path works in coordinates
+    /// shifted by it, so that the expanded distance below loses little to cancellation
+    /// wherever the centres sit.
+    shift: Vec<f64>,
+    /// `−|c'_k|²` of the shifted centres `c'_k = c_k / w − m`, one per centre, padded with
+    /// zeros to whole blocks of [`LANES`].
+    neg_norm: Vec<f64>,
 }
 
 /// Centres per block of the basis kernel: two AVX2 registers of accumulators, which stay in
@@ -103,19 +115,29 @@ impl RbfNetwork {
                 format!("entry {d} ({}) times the width underflows", scale[d]),
             ));
         }
-        let mut centres_t = vec![0.0; centres.len()];
-        for (k, row) in centres.chunks_exact(inputs).enumerate() {
-            for (d, &c) in row.iter().enumerate() {
-                centres_t[d * nodes + k] = c / width;
+        let mut shift = vec![0.0; inputs];
+        for row in centres.chunks_exact(inputs) {
+            for (m, &c) in shift.iter_mut().zip(row) {
+                *m += c / width;
             }
         }
+        for m in &mut shift {
+            *m /= nodes as f64;
+        }
         let blocks = nodes.div_ceil(LANES);
+        let mut centres_t = vec![0.0; centres.len()];
         let mut centres_c = vec![0.0; blocks * inputs * LANES];
+        let mut neg_norm = vec![0.0; blocks * LANES];
         for (k, row) in centres.chunks_exact(inputs).enumerate() {
             let (q, lane) = (k / LANES, k % LANES);
-            for (d, &c) in row.iter().enumerate() {
-                centres_c[(q * inputs + d) * LANES + lane] = c / width;
+            let mut norm = 0.0f64;
+            for (d, (&c, &m)) in row.iter().zip(&shift).enumerate() {
+                let cs = c / width - m;
+                centres_t[d * nodes + k] = cs;
+                centres_c[(q * inputs + d) * LANES + lane] = cs;
+                norm = cs.mul_add(cs, norm);
             }
+            neg_norm[k] = -norm;
         }
         Ok(Self {
             inputs,
@@ -127,6 +149,8 @@ impl RbfNetwork {
             centres_t,
             gain,
             centres_c,
+            shift,
+            neg_norm,
         })
     }
 
@@ -151,36 +175,35 @@ impl RbfNetwork {
         self.centres.get(k * self.inputs..(k + 1) * self.inputs)
     }
 
-    /// The squared normalised distances `acc_k = |Ẑ − c_k|² / w²` into `psi`.
+    /// The normalised input shifted to the centres' mean, `ẑ'_d = (Z_d − offset_d)/(scale_d w)
+    /// − m_d`, as the hot path forms it, and the running sum of its squares.
     #[inline(always)]
-    fn distances(&self, z: &[f64], psi: &mut [f64]) {
+    fn shifted(&self, z: &[f64], d: usize, sum: f64) -> (f64, f64) {
+        let zh = (z[d] - self.offset[d]) * self.gain[d] - self.shift[d];
+        (zh, zh.mul_add(zh, sum))
+    }
+
+    /// The exponents `−|Ẑ − c_k|² / w²` into `psi`, in the expanded form every path uses:
+    /// `−|ẑ' − c'_k|² = (−|ẑ'|² − |c'_k|²) + Σ_d 2ẑ'_d c'_kd` (the sum by fused
+    /// multiply-adds, inputs in order), in coordinates shifted by the centres' mean `m`.
+    #[inline(always)]
+    fn exponents(&self, z: &[f64], psi: &mut [f64]) {
         debug_assert_eq!(z.len(), self.inputs, "z has the wrong length");
         debug_assert_eq!(psi.len(), self.nodes, "psi has the wrong length");
         let l = self.nodes;
         let len = l.min(psi.len());
         let psi = &mut psi[..len];
-        let mut rows = self
-            .centres_t
-            .chunks_exact(l)
-            .zip(z)
-            .zip(&self.offset)
-            .zip(&self.gain);
-        // The first input initialises the sums (saves a pass that zeroes them).
-        match rows.next() {
-            Some((((row, &zd), &o), &g)) => {
-                let zh = (zd - o) * g;
-                for (acc, &c) in psi.iter_mut().zip(row) {
-                    let e = zh - c;
-                    *acc = e * e;
-                }
-            }
-            None => psi.fill(0.0),
+        let mut sum = 0.0;
+        for d in 0..self.inputs {
+            sum = self.shifted(z, d, sum).1;
         }
-        for (((row, &zd), &o), &g) in rows {
-            let zh = (zd - o) * g;
+        for (acc, &nc) in psi.iter_mut().zip(&self.neg_norm) {
+            *acc = -sum + nc;
+        }
+        for (d, row) in self.centres_t.chunks_exact(l).enumerate() {
+            let u = 2.0 * self.shifted(z, d, 0.0).0;
             for (acc, &c) in psi.iter_mut().zip(row) {
-                let e = zh - c;
-                *acc = e.mul_add(e, *acc);
+                *acc = u.mul_add(c, *acc);
             }
         }
     }
@@ -194,9 +217,9 @@ impl RbfNetwork {
             self.blocked::<false>(z, &[], psi);
             return;
         }
-        self.distances(z, psi);
+        self.exponents(z, psi);
         for p in psi.iter_mut() {
-            *p = exp_nonpos(-*p);
+            *p = exp_nonpos(*p);
         }
     }
 
@@ -210,36 +233,43 @@ impl RbfNetwork {
         crate::dot_and_norm2(theta, psi)
     }
 
-    /// The blocked kernel: for each block of [`LANES`] centres, the squared distances
-    /// accumulate in [`LANES`] locals over the inputs (no iterator adaptors, no stores in the
-    /// inner loop), then `exp`, then (with `DOT`) the block's share of θᵀψ and ‖θ‖².
+    /// The blocked kernel: for each block of [`LANES`] centres, the exponents accumulate in
+    /// [`LANES`] locals over the inputs (no iterator adaptors, no stores in the inner loop),
+    /// then `exp`, then (with `DOT`) the block's share of θᵀψ and ‖θ‖².
     ///
-    /// Every sum is formed in the order of the row-by-row loop ([`Self::distances`]: inputs
+    /// Every sum is formed in the order of the row-by-row loop ([`Self::exponents`]: inputs
     /// `0..n` in turn) and of [`crate::dot_and_norm2`] (four partial sums, `k mod 4`, the
     /// tail after), so the results are bit-identical to those (tested).
     #[inline(always)]
     fn blocked<const DOT: bool>(&self, z: &[f64], theta: &[f64], psi: &mut [f64]) -> (f64, f64) {
         let (n, l) = (self.inputs, self.nodes);
         assert!(z.len() == n && psi.len() == l && n <= MAX_BLOCKED_INPUTS);
-        let mut zh_buf = [0.0f64; MAX_BLOCKED_INPUTS];
-        let zh = &mut zh_buf[..n];
+        let mut u_buf = [0.0f64; MAX_BLOCKED_INPUTS];
+        let u = &mut u_buf[..n];
+        let mut sum = 0.0;
         for d in 0..n {
-            zh[d] = (z[d] - self.offset[d]) * self.gain[d];
+            let (zh, s) = self.shifted(z, d, sum);
+            u[d] = 2.0 * zh;
+            sum = s;
         }
+        let neg = -sum;
         let mut dot = [0.0f64; 4];
         let mut nrm = [0.0f64; 4];
-        for (q, block) in self.centres_c.chunks_exact(n * LANES).enumerate() {
+        let blocks = self.centres_c.chunks_exact(n * LANES);
+        for (q, (block, nc)) in blocks.zip(self.neg_norm.chunks_exact(LANES)).enumerate() {
             let mut acc = [0.0f64; LANES];
-            for (&zd, row) in zh.iter().zip(block.chunks_exact(LANES)) {
+            for j in 0..LANES {
+                acc[j] = neg + nc[j];
+            }
+            for (&ud, row) in u.iter().zip(block.chunks_exact(LANES)) {
                 let row: &[f64; LANES] = row.try_into().unwrap();
                 for j in 0..LANES {
-                    let e = zd - row[j];
-                    acc[j] = e.mul_add(e, acc[j]);
+                    acc[j] = ud.mul_add(row[j], acc[j]);
                 }
             }
             let mut p = [0.0f64; LANES];
             for j in 0..LANES {
-                p[j] = exp_nonpos(-acc[j]);
+                p[j] = exp_nonpos(acc[j]);
             }
             let base = q * LANES;
             if base + LANES <= l {
@@ -292,7 +322,7 @@ impl RbfNetwork {
     fn basis_avx2(&self, z: &[f64], psi: &mut [f64]) {
         if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes {
             let input = self.input(z);
-            crate::avx2::blocked(&self.centres_c, input, crate::avx2::Weights::None, psi);
+            crate::avx2::blocked(self.table(), input, crate::avx2::Weights::None, psi);
             return;
         }
         self.basis_portable(z, psi);
@@ -306,7 +336,7 @@ impl RbfNetwork {
         {
             let input = self.input(z);
             return crate::avx2::blocked(
-                &self.centres_c,
+                self.table(),
                 input,
                 crate::avx2::Weights::Read(theta),
                 psi,
@@ -329,7 +359,7 @@ impl RbfNetwork {
         if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes && theta.len() == self.nodes
         {
             let weights = crate::avx2::Weights::Update(theta, a, c);
-            return crate::avx2::blocked(&self.centres_c, self.input(z), weights, psi);
+            return crate::avx2::blocked(self.table(), self.input(z), weights, psi);
         }
         self.basis_dot_update_portable(theta, z, psi, a, c)
     }
@@ -360,6 +390,17 @@ impl RbfNetwork {
             z,
             offset: &self.offset,
             gain: &self.gain,
+            shift: &self.shift,
+        }
+    }
+
+    /// The kernel's view of the centres.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn table(&self) -> crate::avx2::Table<'_> {
+        crate::avx2::Table {
+            centres: &self.centres_c,
+            neg_norm: &self.neg_norm,
         }
     }
 
@@ -367,9 +408,9 @@ impl RbfNetwork {
     /// the reference the blocked kernel is tested bit for bit against.
     #[doc(hidden)]
     pub fn basis_row_by_row(&self, z: &[f64], psi: &mut [f64]) {
-        self.distances(z, psi);
+        self.exponents(z, psi);
         for p in psi.iter_mut() {
-            *p = exp_nonpos(-*p);
+            *p = exp_nonpos(*p);
         }
     }
 
@@ -496,9 +537,10 @@ impl Approximator for RbfNetwork {
             ));
         }
         self.basis(z, psi);
+        // `centres_t` holds the shifted centres c'_kd; ẑ'_d − c'_kd = ẑ_d − c_kd / w.
         for (d, row) in self.centres_t.chunks_exact(l).enumerate() {
             let g = self.gain[d];
-            let zh = (z[d] - self.offset[d]) * g;
+            let zh = self.shifted(z, d, 0.0).0;
             for (k, (&p, &c)) in psi.iter().zip(row).enumerate() {
                 grad[k * n + d] = -2.0 * p * (zh - c) * g;
             }

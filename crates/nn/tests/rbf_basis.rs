@@ -14,6 +14,14 @@ fn closed_form(z: &[f64], c: &[f64], w: f64, o: &[f64], s: &[f64]) -> (f64, f64)
     ((-e).exp(), e)
 }
 
+/// The mean of the centres divided by the width, per input: the shift the network works in.
+fn mean_centre(centres: &[Vec<f64>], w: f64) -> Vec<f64> {
+    let n = centres[0].len();
+    (0..n)
+        .map(|d| centres.iter().map(|c| c[d] / w).sum::<f64>() / centres.len() as f64)
+        .collect()
+}
+
 fn explicit(centres: Vec<Vec<f64>>, width: f64, offset: Vec<f64>, scale: Vec<f64>) -> RbfNetwork {
     RbfSpec {
         inputs: offset.len(),
@@ -40,6 +48,35 @@ fn basis_is_one_at_a_centre_and_matches_hand_values() {
     assert!((psi[1] - (-0.25f64).exp()).abs() < 1e-16);
 }
 
+/// Centres far from the origin (|c/w|² ≈ 3e6): the expanded exponent would lose a few
+/// |c/w|² ε ≈ 1e-9 (relative, in ψ) to cancellation in unshifted coordinates. Shifted by the
+/// centres' mean, what is left is the rounding of ẑ itself, about ε |ẑ| |ẑ − c| ≈ 1e-13,
+/// which the subtraction form |ẑ − c|² has too.
+#[test]
+fn centres_far_from_the_origin_keep_full_accuracy() {
+    let centres: Vec<Vec<f64>> = (0..11)
+        .map(|k| {
+            let k = f64::from(k);
+            vec![1000.0 + 0.3 * k, -2000.0 + 0.1 * k * k, 1500.0 - 0.2 * k]
+        })
+        .collect();
+    let (o, s) = (vec![0.0; 3], vec![1.0; 3]);
+    let nn = explicit(centres.clone(), 1.5, o.clone(), s.clone());
+    let mut psi = [0.0; 11];
+    for z in [[1000.5, -1995.0, 1499.0], [1002.0, -1990.0, 1498.2]] {
+        nn.basis(&z, &mut psi);
+        for (k, c) in centres.iter().enumerate() {
+            let (want, e) = closed_form(&z, c, 1.5, &o, &s);
+            assert!(e < 80.0, "the test wants inputs near the centres (E = {e})");
+            assert!(
+                (psi[k] - want).abs() <= want * 1e-11,
+                "k = {k}: {} vs {want} (E = {e})",
+                psi[k]
+            );
+        }
+    }
+}
+
 #[test]
 fn far_inputs_give_zero_and_nan_propagates() {
     let nn = explicit(vec![vec![0.0, 0.0]], 1.0, vec![0.0, 0.0], vec![1.0, 1.0]);
@@ -62,15 +99,22 @@ proptest! {
         let nn = explicit(centres.clone(), w, offset.clone(), scale.clone());
         let mut psi = vec![0.0; centres.len()];
         nn.basis(&z, &mut psi);
+        let m = mean_centre(&centres, w);
         for (k, c) in centres.iter().enumerate() {
-            // Rounding the exponent E differently (the network pre-divides by w) changes
-            // exp(−E) by the relative amount δE ≈ a few ε · E; the exp itself adds ≤ 2 ulps.
-            // So: relative error ≤ 1e-15 + 32 ε E, and absolute error ≤ 2e-15 (E e^−E ≤ 1/e).
+            // The network forms the exponent −E in the expanded form
+            // (−|ẑ'|² − |c'_k|²) + Σ 2ẑ'_d c'_kd, in coordinates shifted by the centres' mean
+            // m (c' = c/w − m). Each of its ≈ 2n + 3 roundings is at most ε times a term no
+            // larger than |ẑ'|² + |c'_k|² ≤ 2E + 3|c'_k|², so the exponent is off by at most
+            // ≈ 4(n + 2) ε (E + |c'_k|²) and exp(−E) by that relative amount; the exp itself
+            // adds ≤ 2 ulps. So: relative error ≤ 1e-15 + 32 ε (E + |c'_k|²) (n = 3), and
+            // absolute error ≤ 2e-15 + 32 ε |c'_k|² (E e^−E ≤ 1/e).
             let (want, e) = closed_form(&z, c, w, &offset, &scale);
+            let cn: f64 = c.iter().zip(&m).map(|(c, m)| (c / w - m).powi(2)).sum();
             let err = (psi[k] - want).abs();
             // Beyond E = 708 the network flushes to 0 (documented; the true value < 3.3e-308).
             let flushed = e > 708.0 && psi[k] == 0.0;
-            prop_assert!(flushed || (err <= want * (1e-15 + 32.0 * f64::EPSILON * e) && err <= 2e-15),
+            prop_assert!(flushed || (err <= want * (1e-15 + 32.0 * f64::EPSILON * (e + cn))
+                    && err <= 2e-15 + 32.0 * f64::EPSILON * cn),
                 "k = {}: {} vs {} (E = {})", k, psi[k], want, e);
         }
     }

@@ -125,7 +125,7 @@ impl<P: Plant + ?Sized> Plant for std::sync::Arc<P> {
     fn control_direction(&self) -> f64 {
         (**self).control_direction()
     }
-    #[inline]
+    #[inline(always)]
     fn output_derivatives_and_normal_form(&self, x: &[f64], out: &mut [f64]) -> (f64, f64) {
         (**self).output_derivatives_and_normal_form(x, out)
     }

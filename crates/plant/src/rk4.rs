@@ -76,7 +76,7 @@ impl Scratch {
 /// stack: the loops unroll and lose their bounds checks (the X-Cell 50's 5 states: about 150
 /// instructions less per step, docs/performance.md). Same operations in the same order, so
 /// the same bits as the general loop (tested).
-#[inline]
+#[inline(always)]
 pub fn rk4_step<S: Rhs + ?Sized>(sys: &S, t: f64, h: f64, x: &mut [f64], w: &mut Scratch) {
     macro_rules! fixed {
         ($($n:literal)*) => {

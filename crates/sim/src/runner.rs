@@ -466,6 +466,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
             last,
             dims: &self.dims,
             prefetch: self.plants.len() >= PREFETCH_MIN_FOLLOWERS,
+            avx2: has_avx2_fma(),
         };
         let rows = &mut write[self.dims.rl..];
         let parallel = self.blocks.len() > 1;
@@ -475,7 +476,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
                 .par_iter_mut()
                 .zip(self.outs.par_iter_mut())
                 .zip(rows.par_chunks_mut(stride))
-                .for_each(|((b, o), w)| step_block(&ctx, b, o, w));
+                .for_each(|((b, o), w)| step_block_dispatch(&ctx, b, o, w));
         } else {
             for ((b, o), w) in self
                 .blocks
@@ -483,7 +484,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
                 .zip(self.outs.iter_mut())
                 .zip(rows.chunks_mut(stride))
             {
-                step_block(&ctx, b, o, w);
+                step_block_dispatch(&ctx, b, o, w);
             }
         }
     }
@@ -505,6 +506,71 @@ struct Ctx<'a, P, D> {
     dims: &'a Dims,
     /// Whether `step_block` prefetches the next agent's state ([`PREFETCH_MIN_FOLLOWERS`]).
     prefetch: bool,
+    /// Whether this CPU has AVX2 and FMA ([`step_block_dispatch`]).
+    avx2: bool,
+}
+
+/// Set by [`force_portable_step`].
+static FORCE_PORTABLE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Make every run of this process take the portable copy of the step even on a CPU with AVX2
+/// and FMA (`true`), or let it choose again (`false`). For the test that both copies give the
+/// same bits; nothing else needs it.
+#[doc(hidden)]
+pub fn force_portable_step(on: bool) {
+    FORCE_PORTABLE.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether the CPU running this has AVX2 and FMA (cached by the standard library), and the
+/// AVX2 copy of the step is not switched off ([`force_portable_step`]).
+fn has_avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
+            && !FORCE_PORTABLE.load(std::sync::atomic::Ordering::Relaxed)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// [`step_block`], compiled a second time for AVX2 and FMA and chosen at run time: the
+/// plant's integration and everything else inlined into the step then use the three-operand
+/// VEX encoding (fewer register copies). Rust never contracts `a * b + c` into a fused
+/// multiply-add, and `f64::mul_add` rounds once either way, so both copies give the same
+/// bits (the paper trace is byte-identical with and without AVX2, tested by running both).
+#[inline]
+fn step_block_dispatch<P: Plant, L: ControlLaw, D: InputDisturbance>(
+    ctx: &Ctx<'_, P, D>,
+    b: &mut Block<L>,
+    o: &mut BlockOutputs,
+    wrows: &mut [f64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if ctx.avx2 {
+        // SAFETY: `ctx.avx2` is set from `has_avx2_fma()`, the run-time detection of both
+        // instruction sets on this CPU.
+        #[allow(unsafe_code)]
+        unsafe {
+            step_block_avx2(ctx, b, o, wrows)
+        };
+        return;
+    }
+    step_block(ctx, b, o, wrows);
+}
+
+/// [`step_block`] compiled with AVX2 and FMA enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn step_block_avx2<P: Plant, L: ControlLaw, D: InputDisturbance>(
+    ctx: &Ctx<'_, P, D>,
+    b: &mut Block<L>,
+    o: &mut BlockOutputs,
+    wrows: &mut [f64],
+) {
+    step_block(ctx, b, o, wrows);
 }
 
 /// Teams of at least this many followers prefetch the next agent's law state and neighbour
@@ -555,6 +621,7 @@ fn check_report(
         .map(|m| format!("output derivative y^({m}) is {}", row[m]))
 }
 
+#[inline(always)]
 fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
     ctx: &Ctx<'_, P, D>,
     b: &mut Block<L>,

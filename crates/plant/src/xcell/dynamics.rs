@@ -179,7 +179,7 @@ impl Plant for XCell50 {
         self.normal_form_at(x)
     }
     /// The terms (one square root, one `sin`) evaluated once for both.
-    #[inline]
+    #[inline(always)]
     fn output_derivatives_and_normal_form(&self, x: &[f64], out: &mut [f64]) -> (f64, f64) {
         let t = self.terms(x);
         out[0] = x[0];

@@ -24,7 +24,7 @@ use crate::{Approximator, NnError};
 /// fused multiply-add. Its rounding error is a few `ε (|ẑ'|² + |c'_k|²)` instead of a few
 /// `ε |ẑ − c_k|²`; the shift by the mean keeps `|c'_k|²` as small as the spread of the
 /// centres allows (tested against the closed form, also for centres far from the origin).
-/// Then a vectorised `exp` ([`crate::fastexp`]) and, for [`Approximator::basis_dot`], the
+/// Then a vectorised `exp` (two ulps, branch-free) and, for [`Approximator::basis_dot`], the
 /// block's share of θᵀψ and ‖θ‖², in the same pass. With AVX2 and FMA this runs in
 /// intrinsics, chosen at run time; every path forms the same sums in the same order, so every
 /// path is bit-identical (tested).

@@ -4,6 +4,59 @@
 use std::borrow::Cow;
 use std::fmt;
 
+/// How many followers [`Plant::rhs_lanes`] evaluates at once: the four `f64` lanes of an
+/// AVX2 register.
+pub const LANES: usize = 4;
+
+/// One state entry (or input) of [`LANES`] followers.
+pub type Lanes = [f64; LANES];
+
+/// [`Lanes`] with lane-wise arithmetic, for writing [`Plant::rhs_lanes`] as the scalar
+/// formula: each operator is one IEEE operation per lane (no fused multiply-add), so a formula
+/// written with `V4` gives in each lane the bits the same formula gives on `f64`. Backed by
+/// `wide::f64x4` (vector instructions: two SSE2 ones per operator on plain x86-64).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct V4(wide::f64x4);
+
+impl V4 {
+    /// The lanes given.
+    #[inline(always)]
+    pub fn new(v: Lanes) -> Self {
+        V4(wide::f64x4::new(v))
+    }
+    /// The same value in every lane.
+    #[inline(always)]
+    pub fn splat(v: f64) -> Self {
+        V4(wide::f64x4::splat(v))
+    }
+    /// The lanes.
+    #[inline(always)]
+    pub fn to_array(self) -> Lanes {
+        self.0.to_array()
+    }
+    /// Lane-wise square root (correctly rounded, as [`f64::sqrt`]).
+    #[inline(always)]
+    pub fn sqrt(self) -> Self {
+        V4(self.0.sqrt())
+    }
+}
+
+macro_rules! v4_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl std::ops::$tr for V4 {
+            type Output = V4;
+            #[inline(always)]
+            fn $f(self, o: V4) -> V4 {
+                V4(self.0 $op o.0)
+            }
+        }
+    };
+}
+v4_op!(Add, add, +);
+v4_op!(Sub, sub, -);
+v4_op!(Mul, mul, *);
+v4_op!(Div, div, /);
+
 /// A single-input single-output plant that the runner can integrate and that exposes the
 /// quantities of the normal form (1) to a control law.
 ///
@@ -57,6 +110,69 @@ pub trait Plant: Send + Sync {
     fn output_derivatives_and_normal_form(&self, x: &[f64], out: &mut [f64]) -> (f64, f64) {
         self.output_derivatives(x, out);
         self.normal_form(x)
+    }
+
+    /// Whether this plant implements [`Plant::rhs_lanes`] itself (vectorised across the
+    /// lanes). The runner integrates [`LANES`] followers at once only for such plants; the
+    /// default `false` keeps it integrating one at a time.
+    fn has_lanes(&self) -> bool {
+        false
+    }
+
+    /// Whether `other` may be integrated in the same lane evaluation as `self`: the lanes of
+    /// [`Plant::rhs_lanes`] share one set of parameters. Only plants with
+    /// [`Plant::has_lanes`] answer `true`, and only for equal parameters (the X-Cell 50
+    /// compares them; an `Arc` compares the pointers).
+    fn shares_lanes_with(&self, other: &Self) -> bool
+    where
+        Self: Sized,
+    {
+        let _ = other;
+        false
+    }
+
+    /// [`Plant::rhs`] for [`LANES`] states at once, entry by entry: `x[i][lane]` is entry `i`
+    /// of the state in `lane`, `v[lane]` its input, and `dx[i][lane]` receives entry `i` of
+    /// its right-hand side; `x.len() == dx.len() == state_dim()`.
+    ///
+    /// Contract: each lane gets exactly the bits [`Plant::rhs`] gives for it (the runner's
+    /// results do not depend on whether it integrated agents in lanes; tested for the
+    /// X-Cell 50). The default evaluates [`Plant::rhs`] lane by lane.
+    fn rhs_lanes(&self, x: &[Lanes], v: &Lanes, dx: &mut [Lanes]) {
+        let n = x.len();
+        let (mut xs, mut ds) = (vec![0.0; n], vec![0.0; n]);
+        for lane in 0..LANES {
+            for (xi, row) in xs.iter_mut().zip(x) {
+                *xi = row[lane];
+            }
+            self.rhs(&xs, v[lane], &mut ds);
+            for (row, &d) in dx.iter_mut().zip(&ds) {
+                row[lane] = d;
+            }
+        }
+    }
+
+    /// [`Plant::output_derivatives_and_normal_form`] for [`LANES`] states at once, entry by
+    /// entry as in [`Plant::rhs_lanes`]: `out[m][lane]` receives `y^(m)` of the state in
+    /// `lane`, and the result is `(b, g)` per lane. Same contract: each lane gets exactly the
+    /// bits of the one-state call. The default makes that call lane by lane.
+    fn output_derivatives_and_normal_form_lanes(
+        &self,
+        x: &[Lanes],
+        out: &mut [Lanes],
+    ) -> (Lanes, Lanes) {
+        let (mut xs, mut os) = (vec![0.0; x.len()], vec![0.0; out.len()]);
+        let (mut b, mut g) = ([0.0; LANES], [0.0; LANES]);
+        for lane in 0..LANES {
+            for (xi, row) in xs.iter_mut().zip(x) {
+                *xi = row[lane];
+            }
+            (b[lane], g[lane]) = self.output_derivatives_and_normal_form(&xs, &mut os);
+            for (row, &o) in out.iter_mut().zip(&os) {
+                row[lane] = o;
+            }
+        }
+        (b, g)
     }
 
     /// Allocating convenience for [`Plant::rhs`].
@@ -135,6 +251,27 @@ impl<P: Plant + ?Sized> Plant for std::sync::Arc<P> {
     }
     fn state_label(&self, index: usize) -> Cow<'static, str> {
         (**self).state_label(index)
+    }
+    #[inline]
+    fn has_lanes(&self) -> bool {
+        (**self).has_lanes()
+    }
+    /// The same allocation (one airframe shared by the team) with lanes of its own.
+    #[inline]
+    fn shares_lanes_with(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(self, other) && (**self).has_lanes()
+    }
+    #[inline(always)]
+    fn rhs_lanes(&self, x: &[Lanes], v: &Lanes, dx: &mut [Lanes]) {
+        (**self).rhs_lanes(x, v, dx);
+    }
+    #[inline(always)]
+    fn output_derivatives_and_normal_form_lanes(
+        &self,
+        x: &[Lanes],
+        out: &mut [Lanes],
+    ) -> (Lanes, Lanes) {
+        (**self).output_derivatives_and_normal_form_lanes(x, out)
     }
 }
 

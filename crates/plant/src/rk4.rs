@@ -18,7 +18,7 @@
 //! assert!((x[0] - 2.0).abs() < 1e-14 && (x[1] - 2.0).abs() < 1e-14);
 //! ```
 
-use crate::plant::Plant;
+use crate::plant::{LANES, Lanes, Plant};
 
 /// A first-order system `dx/dt = f(t, x)` of fixed dimension.
 pub trait Rhs {
@@ -44,6 +44,65 @@ impl<P: Plant + ?Sized> Rhs for Held<'_, P> {
     #[inline(always)]
     fn eval(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
         self.plant.rhs(x, self.u, dx);
+    }
+}
+
+/// [`LANES`] first-order systems of the same dimension at once: entry `i` of system `lane` is
+/// `x[i][lane]` ([`Plant::rhs_lanes`]).
+pub trait RhsLanes {
+    /// Evaluate `dx = f(t, x)` in every lane; `x.len() == dx.len()`.
+    fn eval_lanes(&self, t: f64, x: &[Lanes], dx: &mut [Lanes]);
+}
+
+/// One classical RK4 step of size `h` from `t` for [`LANES`] systems of `N` entries, in place:
+/// the operations of [`rk4_step`] in the same order, lane by lane, so each lane gets the bits
+/// [`rk4_step`] gives it alone when `eval_lanes` gives the bits of `eval` (tested for the
+/// X-Cell 50).
+#[inline(always)]
+pub fn rk4_step_lanes<S: RhsLanes + ?Sized, const N: usize>(
+    sys: &S,
+    t: f64,
+    h: f64,
+    x: &mut [Lanes; N],
+) {
+    let zero = [[0.0; LANES]; N];
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (zero, zero, zero, zero, zero);
+    let half = 0.5 * h;
+    let stage = |tmp: &mut [Lanes; N], k: &[Lanes; N], c: f64| {
+        for j in 0..N {
+            for l in 0..LANES {
+                tmp[j][l] = x[j][l] + c * k[j][l];
+            }
+        }
+    };
+    sys.eval_lanes(t, x, &mut k1);
+    stage(&mut tmp, &k1, half);
+    sys.eval_lanes(t + half, &tmp, &mut k2);
+    stage(&mut tmp, &k2, half);
+    sys.eval_lanes(t + half, &tmp, &mut k3);
+    stage(&mut tmp, &k3, h);
+    sys.eval_lanes(t + h, &tmp, &mut k4);
+    let sixth = h / 6.0;
+    for j in 0..N {
+        for l in 0..LANES {
+            x[j][l] += sixth * (k1[j][l] + 2.0 * (k2[j][l] + k3[j][l]) + k4[j][l]);
+        }
+    }
+}
+
+/// `substeps` steps of [`rk4_step_lanes`] covering `[t0, t0 + dt]`, with the substep times of
+/// [`rk4_advance`].
+#[inline(always)]
+pub fn rk4_advance_lanes<S: RhsLanes + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    dt: f64,
+    substeps: u32,
+    x: &mut [Lanes; N],
+) {
+    let h = dt / f64::from(substeps);
+    for j in 0..substeps {
+        rk4_step_lanes(sys, t0 + f64::from(j) * h, h, x);
     }
 }
 

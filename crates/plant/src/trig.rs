@@ -20,6 +20,8 @@
 
 use std::f64::consts::FRAC_PI_4;
 
+use crate::plant::V4;
+
 /// 2⁻²⁶: below it sin x rounds to x and cos x to 1, as in fdlibm's `sin` and `cos`.
 const TINY: f64 = 1.0 / (1u64 << 26) as f64;
 
@@ -54,6 +56,50 @@ pub fn sin(x: f64) -> f64 {
     } else {
         x.sin()
     }
+}
+
+/// Whether every lane is where [`sin`] and [`cos`] take the kernel (`2⁻²⁶ ≤ |x| ≤ π/4`; NaN
+/// is not), tested without a branch per lane.
+#[inline(always)]
+#[allow(clippy::manual_range_contains)] // `contains` short-circuits: a branch per bound
+fn in_kernel(xs: &[f64; 4]) -> bool {
+    xs.iter().fold(true, |ok, &x| {
+        let a = x.abs();
+        ok & (a >= TINY) & (a <= FRAC_PI_4)
+    })
+}
+
+/// [`sin`] of four values at once, bit for bit: when every lane is inside the kernel's range
+/// (`2⁻²⁶ ≤ |x| ≤ π/4`, as the X-Cell 50's pitch is) the kernel runs on all four lanes in
+/// vector instructions ([`V4`]); otherwise each lane takes [`sin`].
+#[inline(always)]
+pub fn sin_lanes(x: V4) -> V4 {
+    let xs = x.to_array();
+    if !in_kernel(&xs) {
+        return V4::new(xs.map(sin));
+    }
+    let c = V4::splat;
+    let z = x * x;
+    let w = z * z;
+    let r = c(S2) + z * (c(S3) + z * c(S4)) + z * w * (c(S5) + z * c(S6));
+    let v = z * x;
+    x + v * (c(S1) + z * r)
+}
+
+/// [`cos`] of four values at once, bit for bit, as [`sin_lanes`] does it for `sin`.
+#[inline(always)]
+pub fn cos_lanes(x: V4) -> V4 {
+    let xs = x.to_array();
+    if !in_kernel(&xs) {
+        return V4::new(xs.map(cos));
+    }
+    let c = V4::splat;
+    let z = x * x;
+    let w = z * z;
+    let r = z * (c(C1) + z * (c(C2) + z * c(C3))) + w * w * (c(C4) + z * (c(C5) + z * c(C6)));
+    let hz = c(0.5) * z;
+    let one_minus = c(1.0) - hz;
+    one_minus + (((c(1.0) - one_minus) - hz) + z * r)
 }
 
 /// `cos x`: the fdlibm kernel for |x| ≤ π/4, [`f64::cos`] otherwise.

@@ -25,7 +25,8 @@
 
 use rayon::prelude::*;
 use synctrack_control::{ControlLaw, ModelValues, Observation, ReferenceMode};
-use synctrack_plant::Plant;
+use synctrack_plant::rk4::{RhsLanes, rk4_advance_lanes};
+use synctrack_plant::{LANES, Lanes, Plant};
 
 use crate::comm::{CommModel, Incoming, RingView};
 use crate::error::{Divergence, SimError};
@@ -146,7 +147,8 @@ struct Block<L> {
     held: Vec<Vec<f64>>,
     scratch: Scratch,
     yr: Vec<f64>,
-    /// The state of the agent being stepped, as it was at t_k (to explain a failure).
+    /// The states of the agents being stepped (one, or a lane group), as they were at t_k
+    /// (to explain a failure).
     prev: Vec<f64>,
     failure: Option<(usize, String)>,
 }
@@ -467,6 +469,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
             dims: &self.dims,
             prefetch: self.plants.len() >= PREFETCH_MIN_FOLLOWERS,
             avx2: has_avx2_fma(),
+            lanes: !FORCE_PORTABLE.load(std::sync::atomic::Ordering::Relaxed),
         };
         let rows = &mut write[self.dims.rl..];
         let parallel = self.blocks.len() > 1;
@@ -508,14 +511,17 @@ struct Ctx<'a, P, D> {
     prefetch: bool,
     /// Whether this CPU has AVX2 and FMA ([`step_block_dispatch`]).
     avx2: bool,
+    /// Whether agents whose plants share lanes are integrated in lane groups ([`lane_group`]).
+    lanes: bool,
 }
 
 /// Set by [`force_portable_step`].
 static FORCE_PORTABLE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
-/// Make every run of this process take the portable copy of the step even on a CPU with AVX2
-/// and FMA (`true`), or let it choose again (`false`). For the test that both copies give the
-/// same bits; nothing else needs it.
+/// Make every run of this process take the plain path of the step (`true`): the portable
+/// copy even on a CPU with AVX2 and FMA, and every agent integrated alone, never in lane
+/// groups ([`Plant::rhs_lanes`]). `false` lets the runner choose again. For the test that
+/// every path gives the same bits; nothing else needs it.
 #[doc(hidden)]
 pub fn force_portable_step(on: bool) {
     FORCE_PORTABLE.store(on, std::sync::atomic::Ordering::Relaxed);
@@ -621,6 +627,30 @@ fn check_report(
         .map(|m| format!("output derivative y^({m}) is {}", row[m]))
 }
 
+/// How many consecutive agents from `j` the step integrates together in the lanes of
+/// [`Plant::rhs_lanes`]: up to [`LANES`] whose plants share lanes with agent `j`'s, when the
+/// integrator is RK4 and the state has at most 8 entries; 1 (alone) otherwise, or when only
+/// one agent would be in the group.
+#[inline(always)]
+fn lane_group<P: Plant, D>(ctx: &Ctx<'_, P, D>, start: usize, j: usize, len: usize) -> usize {
+    if !matches!(ctx.cfg.integrator, Integrator::Rk4 { .. })
+        || ctx.dims.n > 8
+        || ctx.last
+        || !ctx.lanes
+    {
+        return 1;
+    }
+    let first = &ctx.plants[start + j];
+    if !first.has_lanes() {
+        return 1;
+    }
+    let mut g = 1;
+    while g < LANES && j + g < len && first.shares_lanes_with(&ctx.plants[start + j + g]) {
+        g += 1;
+    }
+    g
+}
+
 #[inline(always)]
 fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
     ctx: &Ctx<'_, P, D>,
@@ -628,115 +658,307 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
     o: &mut BlockOutputs,
     wrows: &mut [f64],
 ) {
+    let mut j = 0;
+    while j < b.len {
+        let g = lane_group(ctx, b.start, j, b.len);
+        for i in j..j + g {
+            control_agent(ctx, b, o, i);
+        }
+        if !ctx.last {
+            let measured = if g == 1 {
+                integrate_agent(ctx, b, o, j);
+                false
+            } else {
+                integrate_lanes(ctx, b, o, wrows, j, g);
+                true
+            };
+            for i in j..j + g {
+                measure_and_check(ctx, b, o, wrows, i, i - j, measured);
+            }
+        }
+        j += g;
+    }
+}
+
+/// Agent `j` of the block: its reference from the broadcasts, then the law's control,
+/// diagnostics and (but at the last sample) adaptation, into `o`.
+#[inline(always)]
+fn control_agent<P: Plant, L: ControlLaw, D: InputDisturbance>(
+    ctx: &Ctx<'_, P, D>,
+    b: &mut Block<L>,
+    o: &mut BlockOutputs,
+    j: usize,
+) {
     let Dims {
         n, rho, ne, rl, nd, ..
     } = *ctx.dims;
     let parity = (ctx.k % 2) as usize;
-    let [y0, y1] = &mut o.y;
-    let (_, y_next) = if parity == 0 { (&*y0, y1) } else { (&*y1, y0) };
-    let [e0, e1] = &mut o.eta;
-    let (eta_cur, eta_next) = if parity == 0 { (&*e0, e1) } else { (&*e1, e0) };
+    let eta_cur = &o.eta[parity];
     let topo = &ctx.comm.phases()[ctx.phase].topology;
     let base = topo.offsets()[b.start];
-    for j in 0..b.len {
-        let gi = b.start + j;
-        // Agent j + 2's law state and neighbour rows start loading while this one
-        // computes (docs/performance.md, "prefetch").
-        if ctx.prefetch && j + 2 < b.len {
-            b.laws[j + 2].prefetch();
-            if ctx.source == ReferenceMode::Neighbours {
-                ctx.incoming.prefetch_rows(gi + 2);
-            }
+    let gi = b.start + j;
+    // Agent j + 2's law state and neighbour rows start loading while this one
+    // computes (docs/performance.md, "prefetch").
+    if ctx.prefetch && j + 2 < b.len {
+        b.laws[j + 2].prefetch();
+        if ctx.source == ReferenceMode::Neighbours {
+            ctx.incoming.prefetch_rows(gi + 2);
         }
-        match ctx.source {
-            ReferenceMode::Neighbours => {
-                let lo = (topo.offsets()[gi] - base) * rl;
-                let hi = (topo.offsets()[gi + 1] - base) * rl;
-                ctx.incoming
-                    .gather(gi, &mut b.held[ctx.phase][lo..hi], &mut b.yr);
-            }
-            ReferenceMode::Leader => b.yr.copy_from_slice(&ctx.incoming.now[..rl]),
+    }
+    match ctx.source {
+        ReferenceMode::Neighbours => {
+            let lo = (topo.offsets()[gi] - base) * rl;
+            let hi = (topo.offsets()[gi + 1] - base) * rl;
+            ctx.incoming
+                .gather(gi, &mut b.held[ctx.phase][lo..hi], &mut b.yr);
         }
-        let row = &ctx.incoming.now[(gi + 1) * rl..][..rl];
-        let obs = Observation {
-            t: ctx.t,
-            x: &row[..rho],
-            eta: &eta_cur[j * ne..(j + 1) * ne],
-            reference: &b.yr,
+        ReferenceMode::Leader => b.yr.copy_from_slice(&ctx.incoming.now[..rl]),
+    }
+    let row = &ctx.incoming.now[(gi + 1) * rl..][..rl];
+    let obs = Observation {
+        t: ctx.t,
+        x: &row[..rho],
+        eta: &eta_cur[j * ne..(j + 1) * ne],
+        reference: &b.yr,
+    };
+    let diag = &mut o.diag[j * nd..(j + 1) * nd];
+    let law = &mut b.laws[j];
+    // control, diagnostics (before adaptation), adapt; the last sample does not adapt.
+    let out = if ctx.uses_model {
+        // The oracle normal form at the state of t_k (x is advanced only below).
+        let (bm, gm) = ctx.plants[gi].normal_form(&b.x[j * n..(j + 1) * n]);
+        let out = law.control_with_model(&obs, ModelValues { b: bm, g: gm });
+        law.diagnostics(diag);
+        if !ctx.last {
+            law.adapt(ctx.cfg.sample_period);
+        }
+        out
+    } else if ctx.last {
+        let out = law.control(&obs);
+        law.diagnostics(diag);
+        out
+    } else {
+        law.control_and_adapt(&obs, ctx.cfg.sample_period, diag)
+    };
+    o.u[j] = out.u;
+    o.s[j] = out.s;
+    o.saturated[j] = out.saturated;
+}
+
+/// Plant `j` of the block driven by its input `o.u[j]` (with the disturbance).
+#[inline(always)]
+fn driven<'a, P, L, D>(
+    ctx: &Ctx<'a, P, D>,
+    b: &Block<L>,
+    o: &BlockOutputs,
+    j: usize,
+) -> Driven<'a, P, D> {
+    let gi = b.start + j;
+    Driven {
+        plant: &ctx.plants[gi],
+        dist: ctx.dist,
+        agent: gi,
+        u: o.u[j],
+    }
+}
+
+/// Agent `j`'s state over the sample period, alone.
+#[inline(always)]
+fn integrate_agent<P: Plant, L: ControlLaw, D: InputDisturbance>(
+    ctx: &Ctx<'_, P, D>,
+    b: &mut Block<L>,
+    o: &BlockOutputs,
+    j: usize,
+) {
+    let n = ctx.dims.n;
+    // Kept so that a blow-up inside the step can be explained (`staged_violation`).
+    copy_small(&mut b.prev[..n], &b.x[j * n..(j + 1) * n]);
+    let sys = driven(ctx, b, o, j);
+    let x = &mut b.x[j * n..(j + 1) * n];
+    if let Err(e) =
+        ctx.cfg
+            .integrator
+            .advance(&sys, ctx.t, ctx.cfg.sample_period, x, &mut b.scratch)
+    {
+        b.failure
+            .get_or_insert((b.start + j, format!("integrator: {e}")));
+    }
+}
+
+/// The `g ≥ 2` agents from `j`, whose plants share lanes ([`lane_group`]), over the sample
+/// period together: their states transposed into lanes, RK4 in lanes
+/// ([`rk4_advance_lanes`]), transposed back. Unused lanes repeat agent `j` and are dropped.
+/// Each agent gets the bits [`integrate_agent`] would give it (tested).
+#[inline(always)]
+fn integrate_lanes<P: Plant, L: ControlLaw, D: InputDisturbance>(
+    ctx: &Ctx<'_, P, D>,
+    b: &mut Block<L>,
+    o: &mut BlockOutputs,
+    wrows: &mut [f64],
+    j: usize,
+    g: usize,
+) {
+    macro_rules! fixed {
+        ($($n:literal)*) => {
+            match ctx.dims.n {
+                $($n => integrate_lanes_n::<P, L, D, $n>(ctx, b, o, wrows, j, g),)*
+                _ => unreachable!("lane_group takes states of at most 8 entries"),
+            }
         };
-        let diag = &mut o.diag[j * nd..(j + 1) * nd];
-        let law = &mut b.laws[j];
-        // control, diagnostics (before adaptation), adapt; the last sample does not adapt.
-        let out = if ctx.uses_model {
-            // The oracle normal form at the state of t_k (x is advanced only below).
-            let (bm, gm) = ctx.plants[gi].normal_form(&b.x[j * n..(j + 1) * n]);
-            let out = law.control_with_model(&obs, ModelValues { b: bm, g: gm });
-            law.diagnostics(diag);
-            if !ctx.last {
-                law.adapt(ctx.cfg.sample_period);
-            }
-            out
-        } else if ctx.last {
-            let out = law.control(&obs);
-            law.diagnostics(diag);
-            out
-        } else {
-            law.control_and_adapt(&obs, ctx.cfg.sample_period, diag)
-        };
-        o.u[j] = out.u;
-        o.s[j] = out.s;
-        o.saturated[j] = out.saturated;
-        if ctx.last {
-            continue;
-        }
-        let x = &mut b.x[j * n..(j + 1) * n];
+    }
+    fixed!(1 2 3 4 5 6 7 8)
+}
+
+/// [`integrate_lanes`] for states of `N` entries.
+#[inline(always)]
+fn integrate_lanes_n<P: Plant, L: ControlLaw, D: InputDisturbance, const N: usize>(
+    ctx: &Ctx<'_, P, D>,
+    b: &mut Block<L>,
+    o: &mut BlockOutputs,
+    wrows: &mut [f64],
+    j: usize,
+    g: usize,
+) {
+    let Integrator::Rk4 { substeps } = ctx.cfg.integrator else {
+        unreachable!("lane_group takes RK4 only")
+    };
+    let states = &mut b.x[j * N..(j + g) * N];
+    let mut x = [[0.0; LANES]; N];
+    let mut u = [0.0; LANES];
+    let mut agents = [b.start + j; LANES];
+    for (l, (prev, s)) in b
+        .prev
+        .chunks_exact_mut(N)
+        .zip(states.chunks_exact(N))
+        .enumerate()
+    {
+        let s: &[f64; N] = s.try_into().unwrap();
         // Kept so that a blow-up inside the step can be explained (`staged_violation`).
-        copy_small(&mut b.prev, x);
-        let plant = &ctx.plants[gi];
-        let sys = Driven {
-            plant,
-            dist: ctx.dist,
-            agent: gi,
-            u: out.u,
-        };
-        if let Err(e) =
-            ctx.cfg
-                .integrator
-                .advance(&sys, ctx.t, ctx.cfg.sample_period, x, &mut b.scratch)
-        {
-            b.failure.get_or_insert((gi, format!("integrator: {e}")));
-            continue;
+        *<&mut [f64; N]>::try_from(prev).unwrap() = *s;
+        for (row, &v) in x.iter_mut().zip(s) {
+            row[l] = v;
         }
-        let wrow = &mut wrows[j * rl..(j + 1) * rl];
+        u[l] = o.u[j + l];
+        agents[l] = b.start + j + l;
+    }
+    // Unused lanes repeat the group's first agent.
+    for l in g..LANES {
+        for row in x.iter_mut() {
+            row[l] = row[0];
+        }
+        u[l] = u[0];
+    }
+    let sys = DrivenLanes {
+        plant: &ctx.plants[b.start + j],
+        dist: ctx.dist,
+        agents,
+        u,
+    };
+    rk4_advance_lanes(&sys, ctx.t, ctx.cfg.sample_period, substeps, &mut x);
+    for (l, s) in states.chunks_exact_mut(N).enumerate() {
+        for (v, row) in s.iter_mut().zip(&x) {
+            *v = row[l];
+        }
+    }
+    // The measurement in lanes too, while the states are transposed: [`measure`]'s values.
+    let Dims { rho, ne, rl, .. } = *ctx.dims;
+    let mut outs = [[0.0; LANES]; N];
+    let (bs, gs) = sys
+        .plant
+        .output_derivatives_and_normal_form_lanes(&x, &mut outs[..rho]);
+    let parity = (ctx.k % 2) as usize;
+    let [y0, y1] = &mut o.y;
+    let y_next = if parity == 0 { y1 } else { y0 };
+    let [e0, e1] = &mut o.eta;
+    let eta_next = if parity == 0 { e1 } else { e0 };
+    for (l, s) in states.chunks_exact(N).enumerate() {
+        let i = j + l;
+        let row = &mut wrows[i * rl..(i + 1) * rl];
+        for (r, lanes) in row[..rho].iter_mut().zip(&outs) {
+            *r = lanes[l];
+        }
+        row[rho] = bs[l] + gs[l] * u[l];
+        sys.plant
+            .internal_state(s, &mut eta_next[i * ne..(i + 1) * ne]);
+        y_next[i] = row[0];
+    }
+}
+
+/// Agent `j`'s new state measured into its broadcast row (unless `measured`: its lane group
+/// did that), then checked. `slot` is where its state before the step sits in `b.prev` (its
+/// place in its lane group).
+#[inline(always)]
+fn measure_and_check<P: Plant, L: ControlLaw, D: InputDisturbance>(
+    ctx: &Ctx<'_, P, D>,
+    b: &mut Block<L>,
+    o: &mut BlockOutputs,
+    wrows: &mut [f64],
+    j: usize,
+    slot: usize,
+    measured: bool,
+) {
+    let Dims { n, rho, ne, rl, .. } = *ctx.dims;
+    let parity = (ctx.k % 2) as usize;
+    let [y0, y1] = &mut o.y;
+    let y_next = if parity == 0 { y1 } else { y0 };
+    let [e0, e1] = &mut o.eta;
+    let eta_next = if parity == 0 { e1 } else { e0 };
+    let gi = b.start + j;
+    let row = &ctx.incoming.now[(gi + 1) * rl..][..rl];
+    let plant = &ctx.plants[gi];
+    let x = &b.x[j * n..(j + 1) * n];
+    let wrow = &mut wrows[j * rl..(j + 1) * rl];
+    if !measured {
         y_next[j] = measure(
             plant,
             x,
-            out.u,
+            o.u[j],
             rho,
             wrow,
             &mut eta_next[j * ne..(j + 1) * ne],
         );
-        if let Some(noise) = &ctx.cfg.noise {
-            noise.apply(gi, ctx.k + 1, &mut wrow[..rho]);
+    }
+    if let Some(noise) = &ctx.cfg.noise {
+        noise.apply(gi, ctx.k + 1, &mut wrow[..rho]);
+    }
+    if ctx.cfg.highest_derivative == HighestDerivative::FiniteDifference {
+        wrow[rho] = (wrow[rho - 1] - row[rho - 1]) / ctx.cfg.sample_period;
+    }
+    if b.failure.is_none()
+        && let Some(reason) = check(plant, x, wrow)
+    {
+        // A state that is no longer finite names no cause; the stage that left the
+        // envelope first does.
+        let blown_up = x.iter().chain(wrow.iter()).any(|v| !v.is_finite());
+        let reason = match ctx.cfg.integrator {
+            Integrator::Rk4 { substeps } if blown_up => {
+                let dt = ctx.cfg.sample_period;
+                let sys = driven(ctx, b, o, j);
+                let prev = &b.prev[slot * n..(slot + 1) * n];
+                staged_violation(&sys, prev, ctx.t, dt, substeps).unwrap_or(reason)
+            }
+            _ => reason,
+        };
+        b.failure = Some((gi, reason));
+    }
+}
+
+/// [`Driven`] for the [`LANES`] agents of a lane group.
+struct DrivenLanes<'a, P, D> {
+    plant: &'a P,
+    dist: &'a D,
+    agents: [usize; LANES],
+    u: Lanes,
+}
+
+impl<P: Plant, D: InputDisturbance> RhsLanes for DrivenLanes<'_, P, D> {
+    #[inline(always)]
+    fn eval_lanes(&self, t: f64, x: &[Lanes], dx: &mut [Lanes]) {
+        let mut v = self.u;
+        for (v, &agent) in v.iter_mut().zip(&self.agents) {
+            *v += self.dist.value(agent, t);
         }
-        if ctx.cfg.highest_derivative == HighestDerivative::FiniteDifference {
-            wrow[rho] = (wrow[rho - 1] - row[rho - 1]) / ctx.cfg.sample_period;
-        }
-        if b.failure.is_none()
-            && let Some(reason) = check(plant, x, wrow)
-        {
-            // A state that is no longer finite names no cause; the stage that left the
-            // envelope first does.
-            let blown_up = x.iter().chain(wrow.iter()).any(|v| !v.is_finite());
-            let reason = match ctx.cfg.integrator {
-                Integrator::Rk4 { substeps } if blown_up => {
-                    let dt = ctx.cfg.sample_period;
-                    staged_violation(&sys, &b.prev, ctx.t, dt, substeps).unwrap_or(reason)
-                }
-                _ => reason,
-            };
-            b.failure = Some((gi, reason));
-        }
+        self.plant.rhs_lanes(x, &v, dx);
     }
 }
 
@@ -910,7 +1132,7 @@ fn build_blocks<L>(
             held,
             scratch: Scratch::new(n),
             yr: vec![0.0; rl],
-            prev: vec![0.0; n],
+            prev: vec![0.0; LANES * n],
             failure: None,
         });
         outs.push(BlockOutputs::new(start, len, ne, nd));

@@ -1,6 +1,8 @@
-//! The runner's step is compiled twice, plain and for AVX2 + FMA, and chosen at run time. Both
-//! copies run the same operations in the same order (Rust never contracts `a * b + c`), so
-//! the paper scenario's trace must be bit-identical whichever copy ran.
+//! The runner's step is compiled twice, plain and for AVX2 + FMA, and chosen at run time; and
+//! followers whose plants share lanes are integrated and measured four at a time
+//! (`Plant::rhs_lanes`). Every path runs the same operations in the same order (Rust never
+//! contracts `a * b + c`), so the paper scenario's trace must be bit-identical whichever ran:
+//! its six followers make one lane group of four and one of two (two lanes unused).
 
 use std::path::Path;
 
@@ -24,7 +26,7 @@ fn paper_trace_bits(horizon: f64) -> Vec<u64> {
 }
 
 #[test]
-fn the_portable_and_the_avx2_step_give_the_same_bits() {
+fn the_plain_step_and_the_avx2_step_in_lane_groups_give_the_same_bits() {
     let dispatched = paper_trace_bits(2.0);
     synctrack_sim::runner::force_portable_step(true);
     let portable = paper_trace_bits(2.0);

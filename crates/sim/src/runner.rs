@@ -866,11 +866,7 @@ fn integrate_lanes_n<P: Plant, L: ControlLaw, D: InputDisturbance, const N: usiz
     let (bs, gs) = sys
         .plant
         .output_derivatives_and_normal_form_lanes(&x, &mut outs[..rho]);
-    let parity = (ctx.k % 2) as usize;
-    let [y0, y1] = &mut o.y;
-    let y_next = if parity == 0 { y1 } else { y0 };
-    let [e0, e1] = &mut o.eta;
-    let eta_next = if parity == 0 { e1 } else { e0 };
+    let (y_next, eta_next) = (next_half(&mut o.y, ctx.k), next_half(&mut o.eta, ctx.k));
     for (l, s) in states.chunks_exact(N).enumerate() {
         let i = j + l;
         let row = &mut wrows[i * rl..(i + 1) * rl];
@@ -882,6 +878,13 @@ fn integrate_lanes_n<P: Plant, L: ControlLaw, D: InputDisturbance, const N: usiz
             .internal_state(s, &mut eta_next[i * ne..(i + 1) * ne]);
         y_next[i] = row[0];
     }
+}
+
+/// The half of a double buffer (`BlockOutputs::y`, `BlockOutputs::eta`) that the pass at
+/// sample `k` writes: the one it does not read.
+#[inline(always)]
+fn next_half(pair: &mut [Vec<f64>; 2], k: u64) -> &mut [f64] {
+    &mut pair[1 - (k % 2) as usize]
 }
 
 /// Agent `j`'s new state measured into its broadcast row (unless `measured`: its lane group
@@ -898,11 +901,7 @@ fn measure_and_check<P: Plant, L: ControlLaw, D: InputDisturbance>(
     measured: bool,
 ) {
     let Dims { n, rho, ne, rl, .. } = *ctx.dims;
-    let parity = (ctx.k % 2) as usize;
-    let [y0, y1] = &mut o.y;
-    let y_next = if parity == 0 { y1 } else { y0 };
-    let [e0, e1] = &mut o.eta;
-    let eta_next = if parity == 0 { e1 } else { e0 };
+    let (y_next, eta_next) = (next_half(&mut o.y, ctx.k), next_half(&mut o.eta, ctx.k));
     let gi = b.start + j;
     let row = &ctx.incoming.now[(gi + 1) * rl..][..rl];
     let plant = &ctx.plants[gi];

@@ -13,31 +13,38 @@ pub type Lanes = [f64; LANES];
 
 /// [`Lanes`] with lane-wise arithmetic, for writing [`Plant::rhs_lanes`] as the scalar
 /// formula: each operator is one IEEE operation per lane (no fused multiply-add), so a formula
-/// written with `V4` gives in each lane the bits the same formula gives on `f64`. Backed by
-/// `wide::f64x4` (vector instructions: two SSE2 ones per operator on plain x86-64).
+/// written with `V4` gives in each lane the bits the same formula gives on `f64`. A plain
+/// 32-byte-aligned `[f64; 4]` whose operators are written lane by lane: LLVM's SLP vectoriser
+/// turns them into one 256-bit instruction each where the caller is compiled with AVX (the
+/// runner's AVX2 step, into which a plant's lane methods are inlined), and into 128-bit or
+/// scalar ones elsewhere, with the same bits. (`wide::f64x4`, used before, always split each
+/// operator into two SSE2 instructions: 2,514 against 2,397 instructions per agent-step of the
+/// paper scenario, docs/performance.md.)
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct V4(wide::f64x4);
+#[repr(C, align(32))]
+pub struct V4([f64; 4]);
 
 impl V4 {
     /// The lanes given.
     #[inline(always)]
     pub fn new(v: Lanes) -> Self {
-        V4(wide::f64x4::new(v))
+        V4(v)
     }
     /// The same value in every lane.
     #[inline(always)]
     pub fn splat(v: f64) -> Self {
-        V4(wide::f64x4::splat(v))
+        V4([v; 4])
     }
     /// The lanes.
     #[inline(always)]
     pub fn to_array(self) -> Lanes {
-        self.0.to_array()
+        self.0
     }
     /// Lane-wise square root (correctly rounded, as [`f64::sqrt`]).
     #[inline(always)]
     pub fn sqrt(self) -> Self {
-        V4(self.0.sqrt())
+        let a = self.0;
+        V4([a[0].sqrt(), a[1].sqrt(), a[2].sqrt(), a[3].sqrt()])
     }
 }
 
@@ -47,7 +54,8 @@ macro_rules! v4_op {
             type Output = V4;
             #[inline(always)]
             fn $f(self, o: V4) -> V4 {
-                V4(self.0 $op o.0)
+                let (a, b) = (self.0, o.0);
+                V4([a[0] $op b[0], a[1] $op b[1], a[2] $op b[2], a[3] $op b[3]])
             }
         }
     };

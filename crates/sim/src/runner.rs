@@ -26,7 +26,7 @@
 use rayon::prelude::*;
 use synctrack_control::{ControlLaw, ModelValues, Observation, ReferenceMode};
 use synctrack_plant::rk4::{RhsLanes, rk4_advance_lanes};
-use synctrack_plant::{LANES, Lanes, Plant};
+use synctrack_plant::{LANES, Lanes, Plant, V4};
 
 use crate::comm::{CommModel, Incoming, RingView};
 use crate::error::{Divergence, SimError};
@@ -866,6 +866,12 @@ fn integrate_lanes_n<P: Plant, L: ControlLaw, D: InputDisturbance, const N: usiz
     let (bs, gs) = sys
         .plant
         .output_derivatives_and_normal_form_lanes(&x, &mut outs[..rho]);
+    // y^(ρ) = b + g·u in lanes, kept in memory as four contiguous values: LLVM's SLP
+    // vectoriser starts from contiguous stores, and with only the scattered per-row stores
+    // below it left the whole normal form (b, g) scalar, lane by lane (67 instructions per
+    // agent-step more, docs/performance.md). The values are the same either way.
+    let mut top = (V4::new(bs) + V4::new(gs) * V4::new(u)).to_array();
+    std::hint::black_box(&mut top);
     let (y_next, eta_next) = (next_half(&mut o.y, ctx.k), next_half(&mut o.eta, ctx.k));
     for (l, s) in states.chunks_exact(N).enumerate() {
         let i = j + l;
@@ -873,7 +879,7 @@ fn integrate_lanes_n<P: Plant, L: ControlLaw, D: InputDisturbance, const N: usiz
         for (r, lanes) in row[..rho].iter_mut().zip(&outs) {
             *r = lanes[l];
         }
-        row[rho] = bs[l] + gs[l] * u[l];
+        row[rho] = top[l];
         sys.plant
             .internal_state(s, &mut eta_next[i * ne..(i + 1) * ne]);
         y_next[i] = row[0];

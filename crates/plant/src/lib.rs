@@ -53,7 +53,10 @@ pub use chain::{ChainOfIntegrators, ChainParams};
 pub use disturbance::{Disturbance, DisturbanceSpec, MAX_NOISE_COMPONENTS};
 pub use error::PlantError;
 pub use generic::{NoInternal, NormalFormPlant};
-pub use plant::{EnvelopeViolation, LANES, Lanes, Limit, Plant, V4, all_finite, first_non_finite};
+pub use plant::{
+    EnvelopeViolation, LANES, Lanes, Limit, Plant, V4, all_finite, all_finite_lanes,
+    first_non_finite,
+};
 pub use quadrotor::{Quadrotor, QuadrotorAltitude, QuadrotorParams};
 pub use uncertainty::UncertaintySpec;
 pub use xcell::{Trim, XCell50, XCell50Envelope, XCell50Equations, XCell50Params};

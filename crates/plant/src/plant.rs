@@ -183,6 +183,24 @@ pub trait Plant: Send + Sync {
         (b, g)
     }
 
+    /// Whether every lane of `x` (entry by entry, as in [`Plant::rhs_lanes`]) is inside the
+    /// envelope. Contract: `true` only when [`Plant::envelope_violation`] is `None` for the
+    /// state in each lane; `false` is always allowed (the runner then checks the agents one
+    /// by one, which also names the violation). The runner asks this once per lane group
+    /// and sample instead of once per agent. The default asks `envelope_violation` lane by
+    /// lane (for states of up to 8 entries; `false` for larger ones).
+    fn envelope_holds_lanes(&self, x: &[Lanes]) -> bool {
+        let n = x.len();
+        let mut xs = [0.0; 8];
+        n <= xs.len()
+            && (0..LANES).all(|lane| {
+                for (xi, row) in xs.iter_mut().zip(x) {
+                    *xi = row[lane];
+                }
+                self.envelope_violation(&xs[..n]).is_none()
+            })
+    }
+
     /// Allocating convenience for [`Plant::rhs`].
     fn rhs_vec(&self, x: &[f64], v: f64) -> Vec<f64> {
         let mut dx = vec![0.0; self.state_dim()];
@@ -274,6 +292,10 @@ impl<P: Plant + ?Sized> Plant for std::sync::Arc<P> {
         (**self).rhs_lanes(x, v, dx);
     }
     #[inline(always)]
+    fn envelope_holds_lanes(&self, x: &[Lanes]) -> bool {
+        (**self).envelope_holds_lanes(x)
+    }
+    #[inline(always)]
     fn output_derivatives_and_normal_form_lanes(
         &self,
         x: &[Lanes],
@@ -281,6 +303,18 @@ impl<P: Plant + ?Sized> Plant for std::sync::Arc<P> {
     ) -> (Lanes, Lanes) {
         (**self).output_derivatives_and_normal_form_lanes(x, out)
     }
+}
+
+/// Whether every entry of every lane of `x` is finite: [`all_finite`] in lanes, one vector
+/// multiply and add per entry.
+#[inline(always)]
+pub fn all_finite_lanes(x: &[Lanes]) -> bool {
+    let zero = V4::splat(0.0);
+    let s = x
+        .iter()
+        .fold(zero, |acc, &v| acc + V4::new(v) * zero)
+        .to_array();
+    (s[0] == 0.0) & (s[1] == 0.0) & (s[2] == 0.0) & (s[3] == 0.0)
 }
 
 /// Whether every entry of `x` is finite, without a branch per entry: `v · 0` is `±0` for a

@@ -133,3 +133,76 @@ fn lanes_are_shared_by_equal_airframes_and_by_one_shared_allocation() {
     let chain = ChainOfIntegrators::constant(2, 0.0, 1.0).unwrap();
     assert!(!chain.shares_lanes_with(&chain.clone()));
 }
+
+/// An entry of a state near or past the X-Cell 50's envelope (defaults: altitude
+/// [−100, 1000], |climb rate| ≤ 50, rotor speed (0, 200], pitch [0.02, 0.6], |pitch rate| ≤
+/// 100): mostly inside, sometimes just outside, sometimes exactly on a bound, NaN or ±∞.
+fn entry(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        8 => lo..hi,
+        1 => (lo - 1.0)..(hi + 1.0),
+        1 => prop_oneof![Just(lo), Just(hi), Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
+    ]
+}
+
+fn state_near_the_envelope() -> impl Strategy<Value = [f64; 5]> {
+    (
+        entry(-100.0, 1000.0),
+        entry(-50.0, 50.0),
+        entry(0.0, 200.0),
+        entry(0.02, 0.6),
+        entry(-100.0, 100.0),
+    )
+        .prop_map(|(a, b, c, d, e)| [a, b, c, d, e])
+}
+
+proptest! {
+    /// `envelope_holds_lanes` is `true` exactly when every lane's state is inside
+    /// (`envelope_violation` is `None` for each) — for the X-Cell 50's own test, through an
+    /// `Arc`, and for the default on a plant without lanes.
+    #[test]
+    fn envelope_in_lanes_is_every_lane_inside(
+        s0 in state_near_the_envelope(), s1 in state_near_the_envelope(),
+        s2 in state_near_the_envelope(), s3 in state_near_the_envelope(),
+        c in prop::array::uniform4(prop::array::uniform3(prop_oneof![
+            9 => -5.0f64..5.0, 1 => Just(f64::NAN), 1 => Just(f64::INFINITY)
+        ])),
+    ) {
+        let plant = XCell50::nominal().unwrap();
+        let states = [s0, s1, s2, s3];
+        let inside = states.iter().all(|s| plant.envelope_violation(s).is_none());
+        let x = transpose(&states);
+        prop_assert_eq!(plant.envelope_holds_lanes(&x), inside, "{:?}", states);
+        prop_assert_eq!(Arc::new(plant).envelope_holds_lanes(&x), inside);
+        let chain = ChainOfIntegrators::constant(3, 2.0, 0.5).unwrap();
+        let finite = c.iter().all(|s| chain.envelope_violation(s).is_none());
+        prop_assert_eq!(chain.envelope_holds_lanes(&transpose(&c)), finite, "{:?}", c);
+    }
+}
+
+/// A state with the wrong number of entries is never reported inside (the contract allows
+/// `false` always; `true` would skip the runner's own check).
+#[test]
+fn envelope_in_lanes_of_a_wrong_length_is_false() {
+    let plant = XCell50::nominal().unwrap();
+    assert!(!plant.envelope_holds_lanes(&[[0.22; LANES]; 4]));
+    assert!(
+        !ChainOfIntegrators::constant(9, 0.0, 1.0)
+            .unwrap()
+            .envelope_holds_lanes(&[[0.0; LANES]; 9])
+    );
+}
+
+#[test]
+fn all_finite_in_lanes() {
+    use synctrack_plant::all_finite_lanes;
+    assert!(all_finite_lanes(&[[1.0, -2.0, 0.0, 1e308], [-0.0; LANES]]));
+    assert!(all_finite_lanes(&[]));
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for l in 0..LANES {
+            let mut x = [[1.0; LANES]; 3];
+            x[2][l] = bad;
+            assert!(!all_finite_lanes(&x), "{bad} in lane {l}");
+        }
+    }
+}

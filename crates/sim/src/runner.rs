@@ -26,7 +26,7 @@
 use rayon::prelude::*;
 use synctrack_control::{ControlLaw, ModelValues, Observation, ReferenceMode};
 use synctrack_plant::rk4::{RhsLanes, rk4_advance_lanes};
-use synctrack_plant::{LANES, Lanes, Plant, V4};
+use synctrack_plant::{LANES, Lanes, Plant, V4, all_finite_lanes};
 
 use crate::comm::{CommModel, Incoming, RingView};
 use crate::error::{Divergence, SimError};
@@ -665,15 +665,17 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
             control_agent(ctx, b, o, i);
         }
         if !ctx.last {
-            let measured = if g == 1 {
+            // A lane group is measured in lanes, and its check may pass there for all of it.
+            let (measured, checked) = if g == 1 {
                 integrate_agent(ctx, b, o, j);
-                false
+                (false, false)
             } else {
-                integrate_lanes(ctx, b, o, wrows, j, g);
-                true
+                (true, integrate_lanes(ctx, b, o, wrows, j, g))
             };
-            for i in j..j + g {
-                measure_and_check(ctx, b, o, wrows, i, i - j, measured);
+            if !checked {
+                for i in j..j + g {
+                    measure_and_check(ctx, b, o, wrows, i, i - j, measured);
+                }
             }
         }
         j += g;
@@ -788,7 +790,11 @@ fn integrate_agent<P: Plant, L: ControlLaw, D: InputDisturbance>(
 /// The `g ≥ 2` agents from `j`, whose plants share lanes ([`lane_group`]), over the sample
 /// period together: their states transposed into lanes, RK4 in lanes
 /// ([`rk4_advance_lanes`]), transposed back. Unused lanes repeat agent `j` and are dropped.
-/// Each agent gets the bits [`integrate_agent`] would give it (tested).
+/// Each agent gets the bits [`integrate_agent`] would give it (tested). The group is also
+/// measured in lanes; `true` when it is also checked there: every new state inside the
+/// envelope ([`Plant::envelope_holds_lanes`]) and every broadcast value finite, with neither
+/// measurement noise nor finite differences to change the rows afterwards. Then
+/// [`measure_and_check`] has nothing left to do for its agents; on `false` it runs for each.
 #[inline(always)]
 fn integrate_lanes<P: Plant, L: ControlLaw, D: InputDisturbance>(
     ctx: &Ctx<'_, P, D>,
@@ -797,7 +803,7 @@ fn integrate_lanes<P: Plant, L: ControlLaw, D: InputDisturbance>(
     wrows: &mut [f64],
     j: usize,
     g: usize,
-) {
+) -> bool {
     macro_rules! fixed {
         ($($n:literal)*) => {
             match ctx.dims.n {
@@ -818,7 +824,7 @@ fn integrate_lanes_n<P: Plant, L: ControlLaw, D: InputDisturbance, const N: usiz
     wrows: &mut [f64],
     j: usize,
     g: usize,
-) {
+) -> bool {
     let Integrator::Rk4 { substeps } = ctx.cfg.integrator else {
         unreachable!("lane_group takes RK4 only")
     };
@@ -884,6 +890,12 @@ fn integrate_lanes_n<P: Plant, L: ControlLaw, D: InputDisturbance, const N: usiz
             .internal_state(s, &mut eta_next[i * ne..(i + 1) * ne]);
         y_next[i] = row[0];
     }
+    // [`check`] for the whole group (unused lanes repeat its first agent).
+    ctx.cfg.noise.is_none()
+        && ctx.cfg.highest_derivative == HighestDerivative::Model
+        && sys.plant.envelope_holds_lanes(&x)
+        && all_finite_lanes(&outs[..rho])
+        && synctrack_plant::all_finite(&top)
 }
 
 /// The half of a double buffer (`BlockOutputs::y`, `BlockOutputs::eta`) that the pass at

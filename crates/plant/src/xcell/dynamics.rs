@@ -6,7 +6,10 @@ use num_dual::DualNum;
 
 use super::XCell50;
 use crate::auto::ControlAffineSystem;
-use crate::plant::{EnvelopeViolation, Lanes, Limit, Plant, V4, all_finite, first_non_finite};
+use crate::plant::{
+    EnvelopeViolation, LANES, Lanes, Limit, Plant, V4, all_finite, all_finite_lanes,
+    first_non_finite,
+};
 use crate::trig;
 
 /// Quantities shared by the output derivatives and the normal form.
@@ -248,6 +251,28 @@ impl Plant for XCell50 {
     }
     fn shares_lanes_with(&self, other: &Self) -> bool {
         self == other
+    }
+    /// [`XCell50::check_envelope`]'s test in four lanes, without a branch per lane or bound:
+    /// every entry finite and every bound held, in every lane.
+    #[inline(always)]
+    #[allow(clippy::manual_range_contains)] // `contains` short-circuits: a branch per bound
+    fn envelope_holds_lanes(&self, x: &[Lanes]) -> bool {
+        let Ok(x) = <&[Lanes; 5]>::try_from(x) else {
+            return false;
+        };
+        let e = &self.params.envelope;
+        let mut inside = all_finite_lanes(x);
+        for l in 0..LANES {
+            inside &= (x[2][l] > e.rotor_speed_min)
+                & (x[2][l] <= e.rotor_speed_max)
+                & (x[3][l] >= e.pitch_min)
+                & (x[3][l] <= e.pitch_max)
+                & (x[0][l] >= e.altitude_min)
+                & (x[0][l] <= e.altitude_max)
+                & (x[1][l].abs() <= e.vertical_speed_max)
+                & (x[4][l].abs() <= e.pitch_rate_max);
+        }
+        inside
     }
     /// [`Plant::rhs`] in four lanes: `drift_f64`'s operations in the same order, on
     /// whole lanes at a time ([`V4`], one vector instruction each), with

@@ -261,9 +261,9 @@ impl Plant for XCell50 {
             return false;
         };
         let e = &self.params.envelope;
-        let mut inside = all_finite_lanes(x);
-        for l in 0..LANES {
-            inside &= (x[2][l] > e.rotor_speed_min)
+        let mut ok = [false; LANES];
+        for (l, ok) in ok.iter_mut().enumerate() {
+            *ok = (x[2][l] > e.rotor_speed_min)
                 & (x[2][l] <= e.rotor_speed_max)
                 & (x[3][l] >= e.pitch_min)
                 & (x[3][l] <= e.pitch_max)
@@ -272,7 +272,7 @@ impl Plant for XCell50 {
                 & (x[1][l].abs() <= e.vertical_speed_max)
                 & (x[4][l].abs() <= e.pitch_rate_max);
         }
-        inside
+        all_finite_lanes(x) & ok[0] & ok[1] & ok[2] & ok[3]
     }
     /// [`Plant::rhs`] in four lanes: `drift_f64`'s operations in the same order, on
     /// whole lanes at a time ([`V4`], one vector instruction each), with

@@ -216,27 +216,28 @@ impl Plant for XCell50 {
         x: &[Lanes],
         out: &mut [Lanes],
     ) -> (Lanes, Lanes) {
-        let a = self.a.map(V4::splat);
+        let lc = &self.lanes;
+        let a = &lc.a;
         let k = V4::splat;
         let x: &[Lanes; 5] = x.try_into().unwrap();
         let [z1, z2, z3, z4, z5] = x.map(V4::new);
         // terms
         let s = (a[5] + a[6] * z4).sqrt();
         let c = a[3] + a[4] * z4 - s;
-        let cp = a[4] - k(self.half_a6) / s;
+        let cp = a[4] - lc.half_a6 / s;
         let z3sq = z3 * z3;
         let sin4 = trig::sin_lanes(z4);
         let f2 = a[0] + a[1] * z2 + a[2] * z2 * z2 + c * z3sq;
-        let f3 = a[7] + a[8] * z3 + (a[9] * sin4 + a[10]) * z3sq + k(self.a_th);
+        let f3 = a[7] + a[8] * z3 + (a[9] * sin4 + a[10]) * z3sq + lc.a_th;
         let f5 = a[11] + a[12] * z4 + a[13] * z3sq * sin4 + a[14] * z5;
-        let two_a2 = k(self.two_a2);
+        let two_a2 = lc.two_a2;
         let y3 = (a[1] + two_a2 * z2) * f2 + k(2.0) * c * z3 * f3 + cp * z3sq * z5;
         out[0] = z1.to_array();
         out[1] = z2.to_array();
         out[2] = f2.to_array();
         out[3] = y3.to_array();
         // normal form
-        let cpp = k(self.quarter_a6_sq) / (s * s * s);
+        let cpp = lc.quarter_a6_sq / (s * s * s);
         let f3_dot = (a[8] + k(2.0) * (a[9] * sin4 + a[10]) * z3) * f3
             + a[9] * trig::cos_lanes(z4) * z3sq * z5;
         let b = two_a2 * f2 * f2
@@ -246,7 +247,7 @@ impl Plant for XCell50 {
             + k(2.0) * c * z3 * f3_dot
             + cpp * z3sq * z5 * z5
             + cp * z3sq * f5;
-        let g = k(-self.k1) * cp * z3sq;
+        let g = lc.neg_k1 * cp * z3sq;
         (b.to_array(), g.to_array())
     }
     fn shares_lanes_with(&self, other: &Self) -> bool {
@@ -279,7 +280,7 @@ impl Plant for XCell50 {
     /// [`trig::sin_lanes`].
     #[inline(always)]
     fn rhs_lanes(&self, x: &[Lanes], v: &Lanes, dx: &mut [Lanes]) {
-        let a = self.a.map(V4::splat);
+        let (a, lanes) = (&self.lanes.a, &self.lanes);
         let (x, dx): (&[Lanes; 5], &mut [Lanes; 5]) =
             (x.try_into().unwrap(), dx.try_into().unwrap());
         let [_, z2, z3, z4, z5] = x.map(V4::new);
@@ -288,11 +289,11 @@ impl Plant for XCell50 {
         let c = z4 * a[4] + a[3] - (z4 * a[6] + a[5]).sqrt();
         dx[0] = z2.to_array();
         dx[1] = (z2 * a[1] + z2 * z2 * a[2] + c * z3sq + a[0]).to_array();
-        let f3 = z3 * a[8] + (sin4 * a[9] + a[10]) * z3sq + a[7] + V4::splat(self.a_th);
+        let f3 = z3 * a[8] + (sin4 * a[9] + a[10]) * z3sq + a[7] + lanes.a_th;
         dx[2] = f3.to_array();
         dx[3] = z5.to_array();
         let f5 = z4 * a[12] + z3sq * sin4 * a[13] + z5 * a[14] + a[11];
-        dx[4] = (f5 - V4::splat(self.k1) * V4::new(*v)).to_array();
+        dx[4] = (f5 - lanes.k1 * V4::new(*v)).to_array();
     }
 }
 

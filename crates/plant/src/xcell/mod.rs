@@ -18,6 +18,7 @@ pub use params::{XCell50Envelope, XCell50Params};
 pub use trim::Trim;
 
 use crate::error::PlantError;
+use crate::plant::V4;
 
 /// A validated X-Cell 50 model. Build it with [`XCell50Params::validate`] (or
 /// [`XCell50::nominal`] for the default table).
@@ -35,6 +36,23 @@ pub struct XCell50 {
     /// 2 a2, for the derivative of the quadratic drag.
     two_a2: f64,
     trim: Trim,
+    /// The constants above in four lanes, for the lane methods of [`crate::Plant`].
+    lanes: LaneConstants,
+}
+
+/// [`XCell50`]'s constants, each in four lanes: the lane methods read them as vector memory
+/// operands instead of broadcasting each from its `f64` at every use (the broadcasts were
+/// about 60 instructions per lane group and sample; docs/performance.md).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct LaneConstants {
+    pub(crate) a: [V4; 15],
+    pub(crate) a_th: V4,
+    pub(crate) k1: V4,
+    /// −k1, as the normal form's `g` is formed.
+    pub(crate) neg_k1: V4,
+    pub(crate) half_a6: V4,
+    pub(crate) quarter_a6_sq: V4,
+    pub(crate) two_a2: V4,
 }
 
 impl XCell50 {
@@ -61,12 +79,23 @@ impl XCell50 {
         };
         let u = trim::trim_input(&params, z3, pitch);
         let a = params.a();
+        let (half_a6, quarter_a6_sq, two_a2) = (a[6] / 2.0, a[6] * a[6] / 4.0, 2.0 * a[2]);
+        let lanes = LaneConstants {
+            a: a.map(V4::splat),
+            a_th: V4::splat(a_th),
+            k1: V4::splat(params.k1),
+            neg_k1: V4::splat(-params.k1),
+            half_a6: V4::splat(half_a6),
+            quarter_a6_sq: V4::splat(quarter_a6_sq),
+            two_a2: V4::splat(two_a2),
+        };
         let mut model = Self {
             k1: params.k1,
             a_th,
-            half_a6: a[6] / 2.0,
-            quarter_a6_sq: a[6] * a[6] / 4.0,
-            two_a2: 2.0 * a[2],
+            half_a6,
+            quarter_a6_sq,
+            two_a2,
+            lanes,
             a,
             params,
             trim: Trim {

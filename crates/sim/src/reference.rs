@@ -188,15 +188,48 @@ impl Reference for FilterReference {
     fn state_dim(&self) -> usize {
         self.a.len()
     }
+    // The paper's fourth-order filter takes fixed-size arrays ([`FilterReference::highest4`]:
+    // no `memcpy` call, no loop set-up, the same operations in the same order; about 20
+    // instructions per agent-step of the paper scenario, docs/performance.md), any other
+    // order slices.
     fn rhs(&self, t: f64, z: &[f64], dz: &mut [f64]) {
+        if let (Ok(z4), Ok(dz4)) = (
+            <&[f64; 4]>::try_from(z),
+            <&mut [f64; 4]>::try_from(&mut *dz),
+        ) && let Some(top) = self.highest4(t, z4)
+        {
+            *dz4 = [z4[1], z4[2], z4[3], top];
+            return;
+        }
         let r = self.a.len();
         dz[..r - 1].copy_from_slice(&z[1..r]);
         dz[r - 1] = self.highest(t, z);
     }
     fn output(&self, t: f64, z: &[f64], out: &mut [f64]) {
+        if let (Ok(z4), Ok(out5)) = (
+            <&[f64; 4]>::try_from(z),
+            <&mut [f64; 5]>::try_from(&mut *out),
+        ) && let Some(top) = self.highest4(t, z4)
+        {
+            *out5 = [z4[0], z4[1], z4[2], z4[3], top];
+            return;
+        }
         let r = self.a.len();
         out[..r].copy_from_slice(&z[..r]);
         out[r] = self.highest(t, z);
+    }
+}
+
+impl FilterReference {
+    /// [`FilterReference::highest`] for a filter of order 4 (`None` for another order).
+    #[inline(always)]
+    fn highest4(&self, t: f64, z: &[f64; 4]) -> Option<f64> {
+        let a: &[f64; 4] = self.a[..].try_into().ok()?;
+        let mut acc = self.gain * self.input.at(t);
+        for m in 0..4 {
+            acc -= a[m] * z[m];
+        }
+        Some(acc)
     }
 }
 
@@ -237,6 +270,53 @@ mod tests {
         assert!(super::sin_memo(f64::NAN).is_nan());
         // u64::MAX is a NaN pattern: the empty slots are never taken for an argument.
         assert!(super::sin_memo(f64::from_bits(u64::MAX)).is_nan());
+    }
+
+    /// `rhs` and `output` are the companion form written out, bit for bit, for the paper's
+    /// order 4 (the fixed-size path) and for orders 2, 3 and 5 (the slices).
+    #[test]
+    fn rhs_and_output_are_the_companion_form_for_every_order() {
+        let input = Sinusoid {
+            offset: 5.5,
+            amplitude: -0.5,
+            frequency: 1.3,
+            phase: 0.2,
+        };
+        let dens: [&[f64]; 4] = [
+            &[1.0, 3.0, 2.0],
+            &[1.0, 6.0, 11.0, 6.0],
+            &PAPER_DEN,
+            &[1.0, 15.0, 85.0, 225.0, 274.0, 120.0],
+        ];
+        for den in dens {
+            let f = FilterReference::new(den, 2.5, input).unwrap();
+            let r = den.len() - 1;
+            for k in 0..50 {
+                let t = 0.37 * k as f64;
+                let z: Vec<f64> = (0..r)
+                    .map(|m| ((k * 7 + m * 3) as f64).sin() * 4.0)
+                    .collect();
+                // y_d^(ρ) = gain·h(t) − Σ a_m z_m, a_m = den[r − m], summed from m = 0 up.
+                let mut top = 2.5 * (5.5 - 0.5 * (1.3 * t + 0.2).sin());
+                for m in 0..r {
+                    top -= den[r - m] * z[m];
+                }
+                let mut dz = vec![0.0; r];
+                f.rhs(t, &z, &mut dz);
+                let mut want: Vec<f64> = z[1..].to_vec();
+                want.push(top);
+                assert_eq!(bits(&dz), bits(&want), "rhs, order {r}, t = {t}");
+                let mut row = vec![0.0; r + 1];
+                f.output(t, &z, &mut row);
+                let mut want = z.clone();
+                want.push(top);
+                assert_eq!(bits(&row), bits(&want), "output, order {r}, t = {t}");
+            }
+        }
+    }
+
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
     }
 
     #[test]

@@ -230,16 +230,16 @@ impl Observer for MetricsAccumulator {
                 let ua = u[j].abs();
                 if counts {
                     let e = y[j] - y_d;
-                    max_err[j] = max_err[j].max(e.abs());
+                    max_err[j] = max_acc(max_err[j], e.abs());
                     sum_sq[j] += e * e;
-                    self.max_u_after = self.max_u_after.max(ua);
+                    self.max_u_after = max_acc(self.max_u_after, ua);
                 }
-                self.max_u = self.max_u.max(ua);
+                self.max_u = max_acc(self.max_u, ua);
                 max_into(&mut self.diag_max, &diag[j * nd..(j + 1) * nd]);
                 // η₁, NaN for a plant without an internal state (as `AgentSample::eta1`).
                 let eta1 = if ne == 0 { f64::NAN } else { eta[j * ne] };
-                self.eta_min = self.eta_min.min(eta1);
-                self.eta_max = self.eta_max.max(eta1);
+                self.eta_min = min_acc(self.eta_min, eta1);
+                self.eta_max = max_acc(self.eta_max, eta1);
                 if sat[j] {
                     any_sat = true;
                     self.sat += 1;
@@ -263,6 +263,22 @@ impl Observer for MetricsAccumulator {
     }
 }
 
+/// `acc.max(x)` for an accumulator that is never NaN (every one here starts at 0 or ±∞ and
+/// only ever takes a non-NaN `x`): a NaN `x` leaves `acc`, as `f64::max` does, and so does an
+/// `x` equal to `acc` (as the x86-64 lowering of `f64::max` does). One `maxsd` where
+/// `f64::max`, which must also turn a NaN `acc` into `x`, takes seven SSE2 instructions (about
+/// 35 instructions per agent-step of the paper scenario, docs/performance.md).
+#[inline(always)]
+fn max_acc(acc: f64, x: f64) -> f64 {
+    if x > acc { x } else { acc }
+}
+
+/// [`max_acc`] for a minimum.
+#[inline(always)]
+fn min_acc(acc: f64, x: f64) -> f64 {
+    if x < acc { x } else { acc }
+}
+
 /// `m[i] = m[i].max(v[i])` over the shorter of the two, compiled for the usual one to four
 /// diagnostics of a law (the paper law has two): without the loop set-up of an unknown length,
 /// about 30 instructions per agent-step less (callgrind, docs/performance.md).
@@ -273,7 +289,7 @@ fn max_into(m: &mut [f64], v: &[f64]) {
         match (<&mut [f64; K]>::try_from(m), <&[f64; K]>::try_from(v)) {
             (Ok(m), Ok(v)) => {
                 for i in 0..K {
-                    m[i] = m[i].max(v[i]);
+                    m[i] = max_acc(m[i], v[i]);
                 }
                 true
             }
@@ -286,14 +302,41 @@ fn max_into(m: &mut [f64], v: &[f64]) {
         || fixed::<4>(&mut *m, v);
     if !done {
         for (a, &b) in m.iter_mut().zip(v) {
-            *a = a.max(b);
+            *a = max_acc(*a, b);
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::max_into;
+    use super::{max_acc, max_into, min_acc};
+
+    /// For every accumulator that is not NaN, `max_acc` and `min_acc` are `f64::max` and
+    /// `f64::min` (as values: a zero's sign is unspecified for those), NaN samples included.
+    #[test]
+    fn accumulators_are_f64_max_and_min_ignoring_nan_samples() {
+        let vals = [
+            f64::NEG_INFINITY,
+            -3.5,
+            -0.0,
+            0.0,
+            1e-310,
+            2.0,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for &acc in vals.iter().filter(|v| !v.is_nan()) {
+            for &x in &vals {
+                let (mx, mn) = (max_acc(acc, x), min_acc(acc, x));
+                assert!(!mx.is_nan() && !mn.is_nan(), "acc {acc}, x {x}");
+                assert_eq!(mx, acc.max(x), "max, acc {acc}, x {x}");
+                assert_eq!(mn, acc.min(x), "min, acc {acc}, x {x}");
+                if x.is_nan() {
+                    assert_eq!((mx.to_bits(), mn.to_bits()), (acc.to_bits(), acc.to_bits()));
+                }
+            }
+        }
+    }
 
     /// Every length, equal or not (the shorter one counts), and NaN entries (ignored by
     /// `f64::max`), give what the plain loop gives.

@@ -253,7 +253,7 @@ impl Plant for XCell50 {
     fn shares_lanes_with(&self, other: &Self) -> bool {
         self == other
     }
-    /// [`XCell50::check_envelope`]'s test in four lanes, without a branch per lane or bound:
+    /// The test of [`Plant::envelope_violation`] in four lanes, without a branch per lane or bound:
     /// every entry finite and every bound held, in every lane.
     #[inline(always)]
     #[allow(clippy::manual_range_contains)] // `contains` short-circuits: a branch per bound

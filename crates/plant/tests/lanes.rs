@@ -141,7 +141,13 @@ fn entry(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
     prop_oneof![
         8 => lo..hi,
         1 => (lo - 1.0)..(hi + 1.0),
-        1 => prop_oneof![Just(lo), Just(hi), Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
+        1 => prop_oneof![
+            Just(lo),
+            Just(hi),
+            Just(f64::NAN),
+            Just(f64::INFINITY),
+            Just(f64::NEG_INFINITY)
+        ],
     ]
 }
 

@@ -177,6 +177,21 @@ proptest! {
         let plant = XCell50::nominal().unwrap();
         let states = [s0, s1, s2, s3];
         let inside = states.iter().all(|s| plant.envelope_violation(s).is_none());
+        // The envelope's documented bounds, written out here (the plant's one-state and lane
+        // tests share one predicate, so this is what checks that predicate itself).
+        let e = plant.envelope();
+        let by_hand = states.iter().all(|z| {
+            z.iter().all(|v| v.is_finite())
+                && z[0] >= e.altitude_min
+                && z[0] <= e.altitude_max
+                && z[1].abs() <= e.vertical_speed_max
+                && z[2] > e.rotor_speed_min
+                && z[2] <= e.rotor_speed_max
+                && z[3] >= e.pitch_min
+                && z[3] <= e.pitch_max
+                && z[4].abs() <= e.pitch_rate_max
+        });
+        prop_assert_eq!(inside, by_hand, "{:?}", states);
         let x = transpose(&states);
         prop_assert_eq!(plant.envelope_holds_lanes(&x), inside, "{:?}", states);
         prop_assert_eq!(Arc::new(plant).envelope_holds_lanes(&x), inside);

@@ -171,7 +171,7 @@ impl FilterReference {
         self.gain / self.a[0]
     }
 
-    #[inline]
+    #[inline(always)]
     fn highest(&self, t: f64, z: &[f64]) -> f64 {
         let mut acc = self.gain * self.input.at(t);
         for (am, zm) in self.a.iter().zip(z) {
@@ -221,15 +221,11 @@ impl Reference for FilterReference {
 }
 
 impl FilterReference {
-    /// [`FilterReference::highest`] for a filter of order 4 (`None` for another order).
+    /// [`FilterReference::highest`] for a filter of order 4 (`None` for another order),
+    /// inlined with the length known.
     #[inline(always)]
     fn highest4(&self, t: f64, z: &[f64; 4]) -> Option<f64> {
-        let a: &[f64; 4] = self.a[..].try_into().ok()?;
-        let mut acc = self.gain * self.input.at(t);
-        for m in 0..4 {
-            acc -= a[m] * z[m];
-        }
-        Some(acc)
+        (self.a.len() == 4).then(|| self.highest(t, z))
     }
 }
 

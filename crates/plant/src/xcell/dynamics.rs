@@ -91,22 +91,32 @@ impl XCell50 {
     /// report: each comparison is the report's, negated, on finite values.
     #[inline]
     fn check_envelope(&self, x: &[f64]) -> Option<EnvelopeViolation> {
-        let e = &self.params.envelope;
-        let inside = x.len() == 5
-            && all_finite(x)
-            && x[2] > e.rotor_speed_min
-            && x[2] <= e.rotor_speed_max
-            && x[3] >= e.pitch_min
-            && x[3] <= e.pitch_max
-            && x[0] >= e.altitude_min
-            && x[0] <= e.altitude_max
-            && x[1].abs() <= e.vertical_speed_max
-            && x[4].abs() <= e.pitch_rate_max;
+        let inside = match <&[f64; 5]>::try_from(x) {
+            Ok(z) => all_finite(x) && self.bounds_hold(z),
+            Err(_) => false,
+        };
         if inside {
             None
         } else {
             self.envelope_report(x)
         }
+    }
+
+    /// Every bound of the envelope held by the five entries `z` (finiteness aside), without a
+    /// branch per bound: the test of [`XCell50::check_envelope`] and, lane by lane, of
+    /// `envelope_holds_lanes`.
+    #[inline(always)]
+    #[allow(clippy::manual_range_contains)] // `contains` short-circuits: a branch per bound
+    fn bounds_hold(&self, z: &[f64; 5]) -> bool {
+        let e = &self.params.envelope;
+        (z[2] > e.rotor_speed_min)
+            & (z[2] <= e.rotor_speed_max)
+            & (z[3] >= e.pitch_min)
+            & (z[3] <= e.pitch_max)
+            & (z[0] >= e.altitude_min)
+            & (z[0] <= e.altitude_max)
+            & (z[1].abs() <= e.vertical_speed_max)
+            & (z[4].abs() <= e.pitch_rate_max)
     }
 
     /// What of `x` is outside the envelope, in the order the checks are documented.
@@ -256,22 +266,13 @@ impl Plant for XCell50 {
     /// The test of [`Plant::envelope_violation`] in four lanes, without a branch per lane or bound:
     /// every entry finite and every bound held, in every lane.
     #[inline(always)]
-    #[allow(clippy::manual_range_contains)] // `contains` short-circuits: a branch per bound
     fn envelope_holds_lanes(&self, x: &[Lanes]) -> bool {
         let Ok(x) = <&[Lanes; 5]>::try_from(x) else {
             return false;
         };
-        let e = &self.params.envelope;
         let mut ok = [false; LANES];
         for (l, ok) in ok.iter_mut().enumerate() {
-            *ok = (x[2][l] > e.rotor_speed_min)
-                & (x[2][l] <= e.rotor_speed_max)
-                & (x[3][l] >= e.pitch_min)
-                & (x[3][l] <= e.pitch_max)
-                & (x[0][l] >= e.altitude_min)
-                & (x[0][l] <= e.altitude_max)
-                & (x[1][l].abs() <= e.vertical_speed_max)
-                & (x[4][l].abs() <= e.pitch_rate_max);
+            *ok = self.bounds_hold(&x.map(|entry| entry[l]));
         }
         all_finite_lanes(x) & ok[0] & ok[1] & ok[2] & ok[3]
     }

@@ -53,6 +53,6 @@ pub use approximator::{Approximator, dot_and_norm2, update_weights};
 pub use error::NnError;
 pub use halton::{first_primes, halton, halton_into, radical_inverse};
 pub use layout::{CentreLayout, MAX_CENTRE_ENTRIES, MAX_NODES};
-pub use prefetch::prefetch;
+pub use prefetch::{prefetch, prefetch_addr};
 pub use rbf::RbfNetwork;
 pub use spec::RbfSpec;

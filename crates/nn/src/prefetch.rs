@@ -32,3 +32,24 @@ pub fn prefetch(data: &[f64]) {
     #[cfg(not(target_arch = "x86_64"))]
     let _ = data;
 }
+
+/// Hint that the cache line holding address `p` will be read soon. Safe for any address,
+/// valid or not: the prefetch instruction is a hint that never faults and changes no value,
+/// and nothing is read through `p` (no-op on targets other than x86-64). For callers that
+/// locate a short row by arithmetic, without the bounds checks of a slice; [`prefetch`]
+/// when a slice is at hand.
+#[inline(always)]
+pub fn prefetch_addr(p: *const f64) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: PREFETCHT0 (SSE, part of the x86-64 baseline) neither faults nor changes
+        // architectural state, whatever the address; `p` is not dereferenced.
+        #[allow(unsafe_code)]
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(p.cast::<i8>())
+        };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}

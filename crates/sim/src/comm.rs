@@ -276,11 +276,46 @@ impl<'a> Incoming<'a> {
     /// follower `i` (a hint; no value changes). The runner calls it two agents ahead: on a
     /// large team the rows of a random graph's neighbours are scattered over the ring and
     /// would otherwise miss the cache one after the other.
-    #[inline]
+    ///
+    /// A row of a link without delay, of up to eight values (the usual case), is asked for by
+    /// its first and last value's addresses, found by arithmetic from `now`
+    /// ([`synctrack_nn::prefetch_addr`]: a hint, so no bounds check is needed); such a row
+    /// spans at most two cache lines. Delayed links and longer rows go through
+    /// [`Incoming::prefetch_row`]. At a mean in-degree of 3 this costs 55 instructions per
+    /// agent-step fewer than locating every row as `gather` does (about 150). It stays out of
+    /// line: inlined, it saved 10 more at N = 10⁴, but its code in the runner's step cost the
+    /// paper's six agents, which never prefetch, 7 per agent-step (docs/performance.md).
+    #[inline(never)]
     pub fn prefetch_rows(&self, i: usize) {
         let topo = &self.model.phases[self.phase].topology;
-        for e in topo.offsets[i]..topo.offsets[i + 1] {
-            synctrack_nn::prefetch(self.source_row(topo, e));
+        let range = topo.offsets[i]..topo.offsets[i + 1];
+        let rl = self.ring.row_len;
+        let (sources, delays) = (&topo.sources[range.clone()], &topo.delays[range]);
+        let now = self.now.as_ptr();
+        let last = rl.saturating_sub(1);
+        let short = rl <= 8;
+        for (&src, &d) in sources.iter().zip(delays) {
+            if d == 0 && short {
+                let first = now.wrapping_add(src as usize * rl);
+                synctrack_nn::prefetch_addr(first);
+                synctrack_nn::prefetch_addr(first.wrapping_add(last));
+            } else {
+                self.prefetch_row(src as usize, d);
+            }
+        }
+    }
+
+    /// [`Incoming::prefetch_rows`] for one row of a delayed link or of more than eight
+    /// values: located as [`Incoming::gather`] locates it, every cache line asked for.
+    #[inline(never)]
+    fn prefetch_row(&self, src: usize, d: u32) {
+        let rl = self.ring.row_len;
+        let row = match d {
+            0 => self.now.get(src * rl..(src + 1) * rl),
+            d => Some(self.ring.row(self.k.saturating_sub(u64::from(d)), src)),
+        };
+        if let Some(row) = row {
+            synctrack_nn::prefetch(row);
         }
     }
 

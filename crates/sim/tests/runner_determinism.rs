@@ -66,3 +66,41 @@ fn the_prefetching_path_of_large_teams_changes_no_value() {
     assert!(small[5].0.first() != small[5].0.last());
     assert!(small == first_six(1100), "the first six followers differ");
 }
+
+/// The same with delayed links (every link 3 samples, and one of 7): the large team's
+/// prefetch locates those rows in the ring (`Incoming::prefetch_row`), not in the current
+/// slot, and still changes no value.
+#[test]
+fn the_prefetching_path_with_delayed_links_changes_no_value() {
+    let first_six = |n: usize| {
+        let mut cfg = RunConfig::new(0.01, 40);
+        cfg.parallel_min_agents = usize::MAX;
+        let mut topo = chain_topology(n).with_uniform_delay(3);
+        assert!(topo.set_link_delay(2, 3, 7));
+        let (trace, res) =
+            run_recorded(double_integrator_team(n, None), CommModel::ideal(topo), cfg);
+        res.unwrap();
+        let head = |s: &Vec<f64>| s.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        trace.agents[..6]
+            .iter()
+            .map(|a| (head(&a.y), head(&a.u), head(&a.s)))
+            .collect::<Vec<_>>()
+    };
+    let small = first_six(6);
+    assert!(small[5].0.first() != small[5].0.last());
+    // the delays act: the delayed team's sixth follower differs from the ideal one's
+    let ideal = {
+        let mut cfg = RunConfig::new(0.01, 40);
+        cfg.parallel_min_agents = usize::MAX;
+        let comm = CommModel::ideal(chain_topology(6));
+        let (trace, res) = run_recorded(double_integrator_team(6, None), comm, cfg);
+        res.unwrap();
+        trace.agents[5].y.clone()
+    };
+    assert!(ideal != trace_y(&small[5].0));
+    assert!(small == first_six(1100), "the first six followers differ");
+}
+
+fn trace_y(bits: &[u64]) -> Vec<f64> {
+    bits.iter().map(|&b| f64::from_bits(b)).collect()
+}

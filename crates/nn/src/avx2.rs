@@ -45,11 +45,8 @@ fn quad(s: &[f64], at: usize) -> &[f64; 4] {
     s[at..at + 4].try_into().unwrap()
 }
 
-/// The constants of [`crate::fastexp::exp_nonpos`] as four-lane rows. LLVM sees their values
-/// and broadcasts each into a register where it is used (there are more constants than
-/// registers); [`exp_nonpos2`] shares each broadcast between the two registers of a block.
-/// (Hiding the table behind `std::hint::black_box` to keep them as memory operands cost
-/// more: 3,393 against 3,320 instructions per agent-step, docs/performance.md.)
+/// The constants of [`crate::fastexp::exp_nonpos`] as four-lane rows, read by
+/// [`exp_nonpos2`] as the memory operands of its instructions.
 static K: [[f64; 4]; 16] = {
     let mut k = [[0.0; 4]; 16];
     let v = [
@@ -88,37 +85,38 @@ const ONE: usize = 14;
 const XMIN: usize = 15;
 
 /// `exp(x)` in four lanes for each of the two registers of a block, exactly as
-/// [`crate::fastexp::exp_nonpos`] computes it. The two are formed step by step side by side,
-/// so that each constant is read into a register once for both.
+/// [`crate::fastexp::exp_nonpos`] computes it, the two formed step by step side by side.
 #[target_feature(enable = "avx2,fma")]
 #[inline]
 fn exp_nonpos2(x: [__m256d; 2]) -> [__m256d; 2] {
-    let c = |i: usize| load(&K[i]);
+    // Each register reads the table through its own reference, which LLVM cannot see through
+    // (`std::hint::black_box`). Since it cannot tell that the two point to the same table,
+    // it does not merge the two registers' loads of a constant into one value held in a
+    // register (broadcast from the constant pool, or spilled when registers run out): each
+    // load feeds one instruction and becomes its memory operand. 2,109 instructions per
+    // agent-step against 2,229 with the constants broadcast; the references taken once per
+    // evaluation instead of once per block cost 64 more (docs/performance.md).
+    let k = [std::hint::black_box(&K), std::hint::black_box(&K)];
     let (mul, add, sub, fma) = (_mm256_mul_pd, _mm256_add_pd, _mm256_sub_pd, _mm256_fmadd_pd);
-    let both = |f: &dyn Fn(usize) -> __m256d| [f(0), f(1)];
-    let (log2e, sh) = (c(LOG2E), c(SH));
-    let t = both(&|i| fma(x[i], log2e, sh));
-    let n = both(&|i| sub(t[i], sh));
-    let hi = c(HI);
-    let r = both(&|i| _mm256_fnmadd_pd(n[i], hi, x[i]));
-    let lo = c(LO);
-    let r = both(&|i| _mm256_fnmadd_pd(n[i], lo, r[i]));
-    let q9 = c(Q0 + 9);
-    let mut q = [q9, q9];
+    let both = |f: &dyn Fn(usize, &dyn Fn(usize) -> __m256d) -> __m256d| {
+        [f(0, &|j| load(&k[0][j])), f(1, &|j| load(&k[1][j]))]
+    };
+    let t = both(&|i, c| fma(x[i], c(LOG2E), c(SH)));
+    let n = both(&|i, c| sub(t[i], c(SH)));
+    let r = both(&|i, c| _mm256_fnmadd_pd(n[i], c(HI), x[i]));
+    let r = both(&|i, c| _mm256_fnmadd_pd(n[i], c(LO), r[i]));
+    let mut q = both(&|_, c| c(Q0 + 9));
     for j in (0..9).rev() {
-        let qj = c(Q0 + j);
-        q = both(&|i| fma(q[i], r[i], qj));
+        q = both(&|i, c| fma(q[i], r[i], c(Q0 + j)));
     }
-    let one = c(ONE);
-    let p = both(&|i| fma(mul(r[i], r[i]), q[i], add(one, r[i])));
+    let p = both(&|i, c| fma(mul(r[i], r[i]), q[i], add(c(ONE), r[i])));
     let bias = _mm256_set1_epi64x(1023);
-    let xmin = c(XMIN);
-    both(&|i| {
+    both(&|i, c| {
         let bits = _mm256_add_epi64(_mm256_castpd_si256(t[i]), bias);
         let scale = _mm256_castsi256_pd(_mm256_slli_epi64::<52>(bits));
         let y = mul(p[i], scale);
         // lanes with x < X_MIN (ordered: NaN stays y, which is NaN) become 0
-        let below = _mm256_cmp_pd::<_CMP_LT_OQ>(x[i], xmin);
+        let below = _mm256_cmp_pd::<_CMP_LT_OQ>(x[i], c(XMIN));
         _mm256_blendv_pd(y, _mm256_setzero_pd(), below)
     })
 }

@@ -84,6 +84,9 @@ const Q0: usize = 4;
 const ONE: usize = 14;
 const XMIN: usize = 15;
 
+/// One of [`K`]'s rows by index, as read by one register of [`exp_nonpos2`].
+type Constant<'a> = &'a dyn Fn(usize) -> __m256d;
+
 /// `exp(x)` in four lanes for each of the two registers of a block, exactly as
 /// [`crate::fastexp::exp_nonpos`] computes it, the two formed step by step side by side.
 #[target_feature(enable = "avx2,fma")]
@@ -98,7 +101,7 @@ fn exp_nonpos2(x: [__m256d; 2]) -> [__m256d; 2] {
     // evaluation instead of once per block cost 64 more (docs/performance.md).
     let k = [std::hint::black_box(&K), std::hint::black_box(&K)];
     let (mul, add, sub, fma) = (_mm256_mul_pd, _mm256_add_pd, _mm256_sub_pd, _mm256_fmadd_pd);
-    let both = |f: &dyn Fn(usize, &dyn Fn(usize) -> __m256d) -> __m256d| {
+    let both = |f: &dyn Fn(usize, Constant<'_>) -> __m256d| {
         [f(0, &|j| load(&k[0][j])), f(1, &|j| load(&k[1][j]))]
     };
     let t = both(&|i, c| fma(x[i], c(LOG2E), c(SH)));

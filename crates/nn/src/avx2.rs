@@ -84,6 +84,20 @@ const Q0: usize = 4;
 const ONE: usize = 14;
 const XMIN: usize = 15;
 
+/// `k` itself, through an empty `asm!` block that LLVM must assume could change it: a
+/// reference it cannot see through, as `std::hint::black_box` gives, but in a register
+/// instead of through the stack.
+#[inline(always)]
+fn opaque(k: &'static [[f64; 4]; 16]) -> &'static [[f64; 4]; 16] {
+    let mut p: *const [[f64; 4]; 16] = k;
+    // SAFETY: the template is empty: no instruction runs, no memory is touched, `p` keeps
+    // its value, and so points to `K`, a static.
+    unsafe {
+        std::arch::asm!("/* {0} */", inout(reg) p, options(nomem, nostack, preserves_flags));
+        &*p
+    }
+}
+
 /// One of [`K`]'s rows by index, as read by one register of [`exp_nonpos2`].
 type Constant<'a> = &'a dyn Fn(usize) -> __m256d;
 
@@ -93,13 +107,14 @@ type Constant<'a> = &'a dyn Fn(usize) -> __m256d;
 #[inline]
 fn exp_nonpos2(x: [__m256d; 2]) -> [__m256d; 2] {
     // Each register reads the table through its own reference, which LLVM cannot see through
-    // (`std::hint::black_box`). Since it cannot tell that the two point to the same table,
-    // it does not merge the two registers' loads of a constant into one value held in a
-    // register (broadcast from the constant pool, or spilled when registers run out): each
-    // load feeds one instruction and becomes its memory operand. 2,109 instructions per
-    // agent-step against 2,229 with the constants broadcast; the references taken once per
-    // evaluation instead of once per block cost 64 more (docs/performance.md).
-    let k = [std::hint::black_box(&K), std::hint::black_box(&K)];
+    // ([`opaque`]). Since it cannot tell that the two point to the same table, it does not
+    // merge the two registers' loads of a constant into one value held in a register
+    // (broadcast from the constant pool, or spilled when registers run out): each load feeds
+    // one instruction and becomes its memory operand. 2,097 instructions per agent-step
+    // against 2,229 with the constants broadcast (2,109 with `std::hint::black_box`, which
+    // passes the reference through the stack; the references taken once per evaluation
+    // instead of once per block cost 64 more; docs/performance.md).
+    let k = [opaque(&K), opaque(&K)];
     let (mul, add, sub, fma) = (_mm256_mul_pd, _mm256_add_pd, _mm256_sub_pd, _mm256_fmadd_pd);
     let both = |f: &dyn Fn(usize, Constant<'_>) -> __m256d| {
         [f(0, &|j| load(&k[0][j])), f(1, &|j| load(&k[1][j]))]

@@ -91,7 +91,9 @@ const XMIN: usize = 15;
 fn opaque(k: &'static [[f64; 4]; 16]) -> &'static [[f64; 4]; 16] {
     let mut p: *const [[f64; 4]; 16] = k;
     // SAFETY: the template is empty: no instruction runs, no memory is touched, `p` keeps
-    // its value, and so points to `K`, a static.
+    // its value, and so points to `K`, a static. (`nomem` holds: nothing is read through the
+    // pointer inside the block, which is what the lint asks.)
+    #[allow(clippy::pointers_in_nomem_asm_block)]
     unsafe {
         std::arch::asm!("/* {0} */", inout(reg) p, options(nomem, nostack, preserves_flags));
         &*p

@@ -32,7 +32,7 @@ impl V4 {
     }
     /// The same value in every lane.
     #[inline(always)]
-    pub fn splat(v: f64) -> Self {
+    pub const fn splat(v: f64) -> Self {
         V4([v; 4])
     }
     /// The lanes.

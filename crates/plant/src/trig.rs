@@ -40,6 +40,32 @@ const C4: f64 = f64::from_bits(0xBE92_7E4F_809C_52AD); // -2.7557314351390663303
 const C5: f64 = f64::from_bits(0x3E21_EE9E_BDB4_B1C4); // 2.08757232129817482790e-9
 const C6: f64 = f64::from_bits(0xBDA8_FAE9_BE88_38D4); // -1.13596475577881948265e-11
 
+/// The polynomial's constants of [`sin_lanes`] (`S1 … S6`) and [`cos_lanes`] (`C1 … C6`, ½, 1)
+/// in lanes. The lane functions read them through `std::hint::black_box`, so that LLVM, not
+/// seeing their values, uses each as the memory operand of its instruction instead of
+/// broadcasting it from its constant pool into a register at every use (one instruction
+/// fewer per use; docs/performance.md).
+static SIN_LANES: [V4; 6] = [
+    V4::splat(S1),
+    V4::splat(S2),
+    V4::splat(S3),
+    V4::splat(S4),
+    V4::splat(S5),
+    V4::splat(S6),
+];
+
+/// See [`SIN_LANES`].
+static COS_LANES: [V4; 8] = [
+    V4::splat(C1),
+    V4::splat(C2),
+    V4::splat(C3),
+    V4::splat(C4),
+    V4::splat(C5),
+    V4::splat(C6),
+    V4::splat(0.5),
+    V4::splat(1.0),
+];
+
 /// `sin x`: the fdlibm kernel for |x| ≤ π/4, [`f64::sin`] otherwise.
 #[inline(always)]
 pub fn sin(x: f64) -> f64 {
@@ -78,12 +104,12 @@ pub fn sin_lanes(x: V4) -> V4 {
     if !in_kernel(&xs) {
         return V4::new(xs.map(sin));
     }
-    let c = V4::splat;
+    let k = std::hint::black_box(&SIN_LANES);
     let z = x * x;
     let w = z * z;
-    let r = c(S2) + z * (c(S3) + z * c(S4)) + z * w * (c(S5) + z * c(S6));
+    let r = k[1] + z * (k[2] + z * k[3]) + z * w * (k[4] + z * k[5]);
     let v = z * x;
-    x + v * (c(S1) + z * r)
+    x + v * (k[0] + z * r)
 }
 
 /// [`cos`] of four values at once, bit for bit, as [`sin_lanes`] does it for `sin`.
@@ -93,13 +119,13 @@ pub fn cos_lanes(x: V4) -> V4 {
     if !in_kernel(&xs) {
         return V4::new(xs.map(cos));
     }
-    let c = V4::splat;
+    let k = std::hint::black_box(&COS_LANES);
     let z = x * x;
     let w = z * z;
-    let r = z * (c(C1) + z * (c(C2) + z * c(C3))) + w * w * (c(C4) + z * (c(C5) + z * c(C6)));
-    let hz = c(0.5) * z;
-    let one_minus = c(1.0) - hz;
-    one_minus + (((c(1.0) - one_minus) - hz) + z * r)
+    let r = z * (k[0] + z * (k[1] + z * k[2])) + w * w * (k[3] + z * (k[4] + z * k[5]));
+    let hz = k[6] * z;
+    let one_minus = k[7] - hz;
+    one_minus + (((k[7] - one_minus) - hz) + z * r)
 }
 
 /// `cos x`: the fdlibm kernel for |x| ≤ π/4, [`f64::cos`] otherwise.

@@ -150,6 +150,10 @@ struct Block<L> {
     /// The states of the agents being stepped (one, or a lane group), as they were at t_k
     /// (to explain a failure).
     prev: Vec<f64>,
+    /// For each agent `j`, how many consecutive agents from `j` have plants that share lanes
+    /// with its own (at most [`LANES`]; 1 for a plant without lanes): the plants' part of
+    /// [`lane_group`], which does not change during a run. Filled at the block's first step.
+    shares: Vec<u8>,
     failure: Option<(usize, String)>,
 }
 
@@ -627,28 +631,36 @@ fn check_report(
         .map(|m| format!("output derivative y^({m}) is {}", row[m]))
 }
 
-/// How many consecutive agents from `j` the step integrates together in the lanes of
-/// [`Plant::rhs_lanes`]: up to [`LANES`] whose plants share lanes with agent `j`'s, when the
-/// integrator is RK4 and the state has at most 8 entries; 1 (alone) otherwise, or when only
-/// one agent would be in the group.
+/// Whether this pass integrates agents in lane groups at all: RK4 with states of at most 8
+/// entries, not the last sample, lanes not switched off ([`force_portable_step`]).
 #[inline(always)]
-fn lane_group<P: Plant, D>(ctx: &Ctx<'_, P, D>, start: usize, j: usize, len: usize) -> usize {
-    if !matches!(ctx.cfg.integrator, Integrator::Rk4 { .. })
-        || ctx.dims.n > 8
-        || ctx.last
-        || !ctx.lanes
-    {
-        return 1;
-    }
-    let first = &ctx.plants[start + j];
+fn lanes_on<P: Plant, D>(ctx: &Ctx<'_, P, D>) -> bool {
+    matches!(ctx.cfg.integrator, Integrator::Rk4 { .. })
+        && ctx.dims.n <= 8
+        && !ctx.last
+        && ctx.lanes
+}
+
+/// How many consecutive agents from `j` (of the `len` from `start`) have plants that share
+/// lanes with agent `j`'s: up to [`LANES`], 1 when its plant has no lanes.
+fn plant_group<P: Plant>(plants: &[P], start: usize, j: usize, len: usize) -> u8 {
+    let first = &plants[start + j];
     if !first.has_lanes() {
         return 1;
     }
     let mut g = 1;
-    while g < LANES && j + g < len && first.shares_lanes_with(&ctx.plants[start + j + g]) {
+    while g < LANES && j + g < len && first.shares_lanes_with(&plants[start + j + g]) {
         g += 1;
     }
-    g
+    g as u8
+}
+
+/// How many consecutive agents from `j` the step integrates together in the lanes of
+/// [`Plant::rhs_lanes`]: up to [`LANES`] whose plants share lanes with agent `j`'s
+/// ([`plant_group`], kept in [`Block::shares`]), when [`lanes_on`]; 1 (alone) otherwise.
+#[inline(always)]
+fn lane_group(shares: &[u8], on: bool, j: usize) -> usize {
+    if on { usize::from(shares[j]) } else { 1 }
 }
 
 #[inline(always)]
@@ -658,9 +670,15 @@ fn step_block<P: Plant, L: ControlLaw, D: InputDisturbance>(
     o: &mut BlockOutputs,
     wrows: &mut [f64],
 ) {
+    if b.shares.len() != b.len {
+        b.shares = (0..b.len)
+            .map(|j| plant_group(ctx.plants, b.start, j, b.len))
+            .collect();
+    }
+    let on = lanes_on(ctx);
     let mut j = 0;
     while j < b.len {
-        let g = lane_group(ctx, b.start, j, b.len);
+        let g = lane_group(&b.shares, on, j);
         for i in j..j + g {
             control_agent(ctx, b, o, i);
         }
@@ -1150,6 +1168,7 @@ fn build_blocks<L>(
             scratch: Scratch::new(n),
             yr: vec![0.0; rl],
             prev: vec![0.0; LANES * n],
+            shares: Vec::new(),
             failure: None,
         });
         outs.push(BlockOutputs::new(start, len, ne, nd));

@@ -321,8 +321,7 @@ impl RbfNetwork {
     #[target_feature(enable = "avx2,fma")]
     fn basis_avx2(&self, z: &[f64], psi: &mut [f64]) {
         if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes {
-            let input = self.input(z);
-            crate::avx2::blocked(self.table(), input, crate::avx2::Weights::None, psi);
+            crate::avx2::blocked(self, z, crate::avx2::Weights::None, psi);
             return;
         }
         self.basis_portable(z, psi);
@@ -334,13 +333,7 @@ impl RbfNetwork {
     fn basis_dot_avx2(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
         if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes && theta.len() == self.nodes
         {
-            let input = self.input(z);
-            return crate::avx2::blocked(
-                self.table(),
-                input,
-                crate::avx2::Weights::Read(theta),
-                psi,
-            );
+            return crate::avx2::blocked(self, z, crate::avx2::Weights::Read(theta), psi);
         }
         self.basis_dot_portable(theta, z, psi)
     }
@@ -359,7 +352,7 @@ impl RbfNetwork {
         if self.inputs <= MAX_BLOCKED_INPUTS && psi.len() == self.nodes && theta.len() == self.nodes
         {
             let weights = crate::avx2::Weights::Update(theta, a, c);
-            return crate::avx2::blocked(self.table(), self.input(z), weights, psi);
+            return crate::avx2::blocked(self, z, weights, psi);
         }
         self.basis_dot_update_portable(theta, z, psi, a, c)
     }
@@ -384,7 +377,7 @@ impl RbfNetwork {
     /// inside the kernel.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn input<'b>(&'b self, z: &'b [f64]) -> crate::avx2::Input<'b> {
+    pub(crate) fn input<'b>(&'b self, z: &'b [f64]) -> crate::avx2::Input<'b> {
         assert!(z.len() == self.inputs && self.inputs <= MAX_BLOCKED_INPUTS);
         crate::avx2::Input {
             z,
@@ -397,7 +390,7 @@ impl RbfNetwork {
     /// The kernel's view of the centres.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn table(&self) -> crate::avx2::Table<'_> {
+    pub(crate) fn table(&self) -> crate::avx2::Table<'_> {
         crate::avx2::Table {
             centres: &self.centres_c,
             neg_norm: &self.neg_norm,

@@ -11,8 +11,9 @@
 //! detected at run time by the caller.
 //!
 //! Unsafe code here is only the unaligned loads and stores of four `f64` from arrays whose
-//! length the type already fixes, and the calls into `#[target_feature(enable = "avx2,fma")]`
-//! functions from one another.
+//! length the type already fixes, the calls into `#[target_feature(enable = "avx2,fma")]`
+//! functions from one another, and an empty `asm!` block that hides from LLVM where the
+//! `exp` constants' table lives ([`opaque`]).
 #![allow(unsafe_code)]
 
 use std::arch::x86_64::{

@@ -265,8 +265,14 @@ impl<'a> Incoming<'a> {
     /// case, without locating the slot again.
     #[inline(always)]
     fn source_row(&self, topo: &Topology, e: usize) -> &'a [f64] {
-        let (src, rl) = (topo.sources[e] as usize, self.ring.row_len);
-        match topo.delays[e] {
+        self.row_from(topo.sources[e] as usize, topo.delays[e])
+    }
+
+    /// The row that node `src` broadcast `d` samples ago (`now`'s row for `d = 0`).
+    #[inline(always)]
+    fn row_from(&self, src: usize, d: u32) -> &'a [f64] {
+        let rl = self.ring.row_len;
+        match d {
             0 => &self.now[src * rl..][..rl],
             d => self.ring.row(self.k.saturating_sub(u64::from(d)), src),
         }
@@ -309,14 +315,7 @@ impl<'a> Incoming<'a> {
     /// values: located as [`Incoming::gather`] locates it, every cache line asked for.
     #[inline(never)]
     fn prefetch_row(&self, src: usize, d: u32) {
-        let rl = self.ring.row_len;
-        let row = match d {
-            0 => self.now.get(src * rl..(src + 1) * rl),
-            d => Some(self.ring.row(self.k.saturating_sub(u64::from(d)), src)),
-        };
-        if let Some(row) = row {
-            synctrack_nn::prefetch(row);
-        }
+        synctrack_nn::prefetch(self.row_from(src, d));
     }
 
     /// `out = Σ_j a_ij ỹ_j` for follower `i`. `held` is this follower's slice of the

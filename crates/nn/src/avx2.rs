@@ -17,7 +17,7 @@
 #![allow(unsafe_code)]
 
 use std::arch::x86_64::{
-    __m256d, _CMP_LT_OQ, _mm256_add_epi64, _mm256_add_pd, _mm256_blendv_pd, _mm256_castpd_si256,
+    __m256d, _CMP_LT_OQ, _mm256_add_epi64, _mm256_add_pd, _mm256_andnot_pd, _mm256_castpd_si256,
     _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_fmadd_pd, _mm256_fnmadd_pd, _mm256_loadu_pd,
     _mm256_mul_pd, _mm256_set1_epi64x, _mm256_set1_pd, _mm256_setzero_pd, _mm256_slli_epi64,
     _mm256_storeu_pd, _mm256_sub_pd,
@@ -136,9 +136,11 @@ fn exp_nonpos2(x: [__m256d; 2]) -> [__m256d; 2] {
         let bits = _mm256_add_epi64(_mm256_castpd_si256(t[i]), bias);
         let scale = _mm256_castsi256_pd(_mm256_slli_epi64::<52>(bits));
         let y = mul(p[i], scale);
-        // lanes with x < X_MIN (ordered: NaN stays y, which is NaN) become 0
+        // lanes with x < X_MIN (ordered: NaN stays y, which is NaN) become 0: the compare
+        // sets all of a lane's bits or none, so clearing with it is the blend to 0 in one
+        // instruction (LLVM lowers `blendv` with a zero to two).
         let below = _mm256_cmp_pd::<_CMP_LT_OQ>(x[i], c(XMIN));
-        _mm256_blendv_pd(y, _mm256_setzero_pd(), below)
+        _mm256_andnot_pd(below, y)
     })
 }
 

@@ -383,9 +383,8 @@ rows! {
             "communication.switching[1].from_t",
             "two switches fall on the same sample",
         );
-    // One switch at 1e-13 s rounds to sample 0, where `graph` starts; the reason speaks of
-    // two switches although there is only one.
-    #[ignore = "SURPRISE: says \"two switches fall on the same sample\""]
+    // One switch at 1e-13 s rounds to sample 0, where `graph` starts: the reason names
+    // `graph`, not a second switch.
     a_switch_rounding_to_sample_zero_names_graph =>
         rejects(
             |v| {
@@ -395,14 +394,18 @@ rows! {
             "communication.switching[0].from_t",
             "`graph`",
         );
-    // Switches after the horizon are documented as accepted (never active). At 1e17 s and
-    // 2e17 s both sample indices saturate at u64::MAX and collide.
-    #[ignore = "SURPRISE: rejected as \"two switches fall on the same sample\""]
-    switches_far_after_the_horizon_are_accepted =>
-        accepts(|v| {
+    // Switches after the horizon are documented as accepted (never active), even at 1e17 s
+    // and 2e17 s, where both sample indices saturate at u64::MAX.
+    // Both are in the topology report; the run has only `graph`.
+    switches_far_after_the_horizon_are_accepted => {
+        let s = accepts_in(PAPER, |v| {
             let (a, b) = (switch_to_paper_graph(v, 1e17), switch_to_paper_graph(v, 2e17));
             put(v, "communication.switching", json!([a, b]))
         });
+        assert_eq!(s.setup().topology().len(), 3);
+        let starts: Vec<u64> = s.setup().comm().phases().iter().map(|p| p.start).collect();
+        assert_eq!(starts, [0]);
+    };
 
     // Theorem 1.
     theorem1_violation_is_an_error =>

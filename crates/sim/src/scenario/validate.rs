@@ -40,10 +40,10 @@ pub(super) fn validate(spec: ScenarioSpec, origin: &str, registry: &Registry) ->
     let mut warnings = Vec::new();
     let (period, last_sample) = time_grid(&spec)?;
     let horizon = last_sample as f64 * period;
-    let schedule = schedule(&spec, period)?;
+    let schedule = schedule(&spec, period, last_sample)?;
     let topology = theorem1(&schedule, horizon, spec.communication.on_theorem1_violation)?;
     warnings.extend(topology.1);
-    let comm = communication(&spec.communication, &schedule, spec.seed)?;
+    let comm = communication(&spec.communication, &schedule, spec.seed, last_sample)?;
     let graph = schedule[0].3.clone();
     let followers = graph.followers();
     // Every seeded part without its own seed follows the scenario seed; the uncertainty and
@@ -143,8 +143,11 @@ fn build_graph(path: &str, src: &GraphSource) -> Check<Graph> {
 }
 
 /// `graph` from t = 0, then each switch, with increasing times, the same followers and
-/// distinct start samples.
-fn schedule(spec: &ScenarioSpec, period: f64) -> Check<Vec<Scheduled>> {
+/// distinct start samples. A switch after the last sample never becomes active: it is
+/// validated and reported like the others, but its start sample (which may saturate at
+/// `u64::MAX` for a very late switch) need not differ from the previous one's
+/// ([`communication`] leaves it out of the run).
+fn schedule(spec: &ScenarioSpec, period: f64, last_sample: u64) -> Check<Vec<Scheduled>> {
     let graph = build_graph("graph", &spec.graph)?;
     let followers = graph.followers();
     let mut out: Vec<Scheduled> = vec![("graph".into(), 0, 0.0, graph)];
@@ -166,11 +169,22 @@ fn schedule(spec: &ScenarioSpec, period: f64) -> Check<Vec<Scheduled>> {
             );
         }
         let start = sample_at(t, period);
-        if start <= last.1 {
-            return bad(
-                format!("{path}.from_t"),
-                "two switches fall on the same sample",
-            );
+        if start <= last.1 && start <= last_sample {
+            let reason = if i == 0 {
+                format!(
+                    "{t} s falls on sample {start}, where `graph` starts (sample period \
+                     {period} s): a switch must fall on a later sample"
+                )
+            } else {
+                format!(
+                    "two switches fall on the same sample: {t} s and \
+                     communication.switching[{}].from_t = {} s both fall on sample {start} \
+                     (sample period {period} s)",
+                    i - 1,
+                    last.2
+                )
+            };
+            return bad(format!("{path}.from_t"), reason);
         }
         out.push((format!("{path}.graph"), start, t, g));
     }
@@ -219,8 +233,15 @@ fn theorem1(
     Ok((report, warnings))
 }
 
-/// The phases with their delays, and the packet loss.
-fn communication(c: &CommunicationSpec, schedule: &[Scheduled], seed: u64) -> Check<CommModel> {
+/// The communication model of the run: the topologies of `schedule` that become active by
+/// `last_sample` (a later switch is validated, link delays included, but never runs), with
+/// the delays and the packet loss.
+fn communication(
+    c: &CommunicationSpec,
+    schedule: &[Scheduled],
+    seed: u64,
+    last_sample: u64,
+) -> Check<CommModel> {
     let followers = schedule[0].3.followers();
     let mut phases: Vec<Phase> = schedule
         .iter()
@@ -288,6 +309,9 @@ fn communication(c: &CommunicationSpec, schedule: &[Scheduled], seed: u64) -> Ch
             seed: l.seed.unwrap_or(seed),
         }),
     };
+    // Phases that start after the last sample never run (their start samples may even be
+    // equal, saturated); the first always starts at 0.
+    phases.retain(|p| p.start <= last_sample);
     CommModel::switching(phases, loss).map_err(|r| InvalidField::new("communication", r))
 }
 

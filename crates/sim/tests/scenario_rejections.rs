@@ -11,8 +11,8 @@
 //! `ScenarioSpec` and calls `Scenario::from_spec`. The plant and law sections are raw JSON
 //! values inside the spec, so their finiteness checks cannot be reached at all.
 //!
-//! Rows marked `#[ignore = "..."]` pin what a user would need where validation does something
-//! else today; the reason says what happens instead.
+//! A row that pins what a user would need where validation does something else is marked
+//! `#[ignore = "..."]`, the reason saying what happens instead (none is, at present).
 
 use std::path::Path;
 
@@ -93,11 +93,6 @@ fn accepts_in(base: &str, edit: impl FnOnce(&mut Value)) -> Scenario {
     let mut value = file(base);
     edit(&mut value);
     Scenario::from_value(value, base).unwrap_or_else(|e| panic!("rejected: {e}"))
-}
-
-/// `paper.json` with `edit` applied validates.
-fn accepts(edit: impl FnOnce(&mut Value)) {
-    accepts_in(PAPER, edit);
 }
 
 /// `base` with `edit` applied validates with a warning containing `fragment`.
@@ -935,22 +930,20 @@ rows! {
             "disturbance.components",
             "must be in 1..=4096 (got 4097)",
         );
-    // `deny_unknown_fields` does not reach the unit variant of the tagged enum.
-    #[ignore = "SURPRISE: accepted; the fields of another kind are silently ignored"]
+    // serde's `deny_unknown_fields` does not reach the fieldless `zero`, and its errors inside
+    // the tagged section name only `disturbance`: scenario/tagged.rs names the field.
     disturbance_zero_with_fields_is_rejected =>
         rejects(
             set("disturbance", json!({ "kind": "zero", "amplitude": 5.0 })),
             "disturbance.amplitude",
             "unknown field `amplitude`",
         );
-    #[ignore = "SURPRISE: reported at `disturbance`"]
     disturbance_unknown_field_is_named =>
         rejects(
             set("disturbance", json!({ "kind": "sinusoid", "amplitude": 1.0, "frequency": 1.0 })),
             "disturbance.frequency",
             "unknown field `frequency`",
         );
-    #[ignore = "SURPRISE: reported at `disturbance`"]
     disturbance_field_of_the_wrong_type_is_named =>
         rejects(
             set("disturbance", json!({ "kind": "constant", "value": "1" })),

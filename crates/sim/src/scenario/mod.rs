@@ -11,6 +11,7 @@ mod builtin;
 mod registry;
 mod run;
 pub mod spec;
+mod tagged;
 mod validate;
 
 use std::path::Path;
@@ -69,16 +70,43 @@ fn path_error<E: std::fmt::Display>(origin: &str, e: serde_path_to_error::Error<
 /// errors.
 pub fn parse_str(text: &str, origin: &str) -> Result<ScenarioSpec, SimError> {
     let mut de = serde_json::Deserializer::from_str(text);
-    let spec: ScenarioSpec =
-        serde_path_to_error::deserialize(&mut de).map_err(|e| path_error(origin, e))?;
-    de.end()
-        .map_err(|e| scenario_error(origin, InvalidField::new(".", e.to_string())))?;
-    Ok(spec)
+    let typed = serde_path_to_error::deserialize(&mut de)
+        .map_err(|e| path_error(origin, e))
+        .and_then(|spec: ScenarioSpec| {
+            de.end()
+                .map_err(|e| scenario_error(origin, InvalidField::new(".", e.to_string())))?;
+            Ok(spec)
+        });
+    if needs_tagged_check(&typed) {
+        // The text is valid JSON here (serde read it up to the disturbance at least).
+        if let Ok(value) = serde_json::from_str::<serde_json::Value>(text) {
+            tagged::check_disturbance(&value).map_err(|f| scenario_error(origin, f))?;
+        }
+    }
+    typed
 }
 
 /// Parse a scenario from a JSON value (sweeps edit values by path, then call this).
 pub fn parse_value(value: serde_json::Value, origin: &str) -> Result<ScenarioSpec, SimError> {
-    serde_path_to_error::deserialize(value).map_err(|e| path_error(origin, e))
+    let typed = serde_path_to_error::deserialize(&value).map_err(|e| path_error(origin, e));
+    if needs_tagged_check(&typed) {
+        tagged::check_disturbance(&value).map_err(|f| scenario_error(origin, f))?;
+    }
+    typed
+}
+
+/// Whether the field-level checks of the `disturbance` section ([`tagged`]) should run on a
+/// typed parse's outcome: after a success (serde accepts fields of another kind on a kind
+/// without fields), and after an error inside the section (serde names the section, not
+/// the field).
+fn needs_tagged_check(typed: &Result<ScenarioSpec, SimError>) -> bool {
+    match typed {
+        Ok(_) => true,
+        Err(SimError::Scenario { field, .. }) => {
+            field.path == "disturbance" || field.path.starts_with("disturbance.")
+        }
+        Err(_) => false,
+    }
 }
 
 impl Scenario {

@@ -26,7 +26,7 @@
 //!   `faer` feature, faster for dense work on hundreds to thousands of nodes); fields that
 //!   need the whole dense matrix are `null` above [`DEFAULT_DENSE_LIMIT`] nodes. `docs/theory.md` says which reading of Theorem 1
 //!   holds (nonsingular M-matrix: yes; `xᵀLx > 0`: no).
-//! - **The error gain** ([`error_gain`], [`ErrorGain`]): the follower block of L⁻¹, the
+//! - **The error gain** ([`error_gain()`], [`ErrorGain`]): the follower block of L⁻¹, the
 //!   exact worst-case gains from the filtered errors s to ξ̃ = L⁻¹s, and Lemma 2's bound
 //!   N λ_max(L⁻¹) beside them (it fails on the paper's graph).
 //! - **Generators** ([`generate`]): chain, star, ring with a leader link, random spanning

@@ -14,7 +14,7 @@
 //!   explicit list, seeded uniform.
 //! - [`RbfSpec`]: the serde form found in scenario files; [`RbfSpec::validate`] turns it into
 //!   an [`RbfNetwork`] or an [`NnError`] naming the bad field.
-//! - [`radical_inverse`], [`halton`]: the low-discrepancy sequence behind the Halton layout.
+//! - [`radical_inverse`], [`halton()`]: the low-discrepancy sequence behind the Halton layout.
 //!
 //! ```
 //! use std::sync::Arc;

@@ -19,7 +19,7 @@
 //!   line) next to a `sweep.json` [`Manifest`]. With `resume` it skips the recorded ids and
 //!   cuts away a torn last line, so a sweep killed at any moment completes with no run lost
 //!   or duplicated. A failed (diverged) run is a record with an `error`, not a sweep failure.
-//! - [`merge`] combines shard folders and reports missing and duplicate runs.
+//! - [`merge()`] combines shard folders and reports missing and duplicate runs.
 //!
 //! ```
 //! use serde_json::{json, Value};

@@ -297,8 +297,10 @@ impl<A: Approximator + ?Sized> ControlLaw for SyncLaw<A> {
 
     /// `control`, `diagnostics` and `adapt` with θ̂ updated in the basis pass
     /// ([`Approximator::basis_dot_update`]): one pass over θ̂ instead of two, the same
-    /// numbers bit for bit (tested), and ψ not kept ([`SyncLaw::psi`]).
-    #[inline]
+    /// numbers bit for bit (tested), and ψ not kept ([`SyncLaw::psi`]). Always inlined into
+    /// the runner's step, where LLVM otherwise kept it a call (its frame set-up and argument
+    /// moves: about 10 instructions per agent-step, docs/performance.md).
+    #[inline(always)]
     fn control_and_adapt(
         &mut self,
         obs: &Observation<'_>,

@@ -310,10 +310,13 @@ impl<P: Plant + ?Sized> Plant for std::sync::Arc<P> {
 #[inline(always)]
 pub fn all_finite_lanes(x: &[Lanes]) -> bool {
     let zero = V4::splat(0.0);
-    let s = x
-        .iter()
-        .fold(zero, |acc, &v| acc + V4::new(v) * zero)
-        .to_array();
+    // A plain loop: as `Iterator::fold` it stayed an out-of-line call (about 50 instructions
+    // per call, twice per sample for the paper's two lane groups).
+    let mut acc = zero;
+    for &v in x {
+        acc = acc + V4::new(v) * zero;
+    }
+    let s = acc.to_array();
     (s[0] == 0.0) & (s[1] == 0.0) & (s[2] == 0.0) & (s[3] == 0.0)
 }
 

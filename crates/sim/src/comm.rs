@@ -318,10 +318,12 @@ impl<'a> Incoming<'a> {
         synctrack_nn::prefetch(self.row_from(src, d));
     }
 
-    /// `out = Σ_j a_ij ỹ_j` for follower `i`. `held` is this follower's slice of the
-    /// hold-last-value buffer for the phase (links × row_len), used only with packet loss.
+    /// `out = Σ_j a_ij ỹ_j` for follower `i`. `held` is the hold-last-value buffer for the
+    /// phase of the block of followers from `first` (links × row_len, from `first`'s first
+    /// link), used only with packet loss: only then is follower `i`'s part of it located (10
+    /// instructions per agent-step of the paper scenario, docs/performance.md).
     #[inline(always)]
-    pub fn gather(&self, i: usize, held: &mut [f64], out: &mut [f64]) {
+    pub fn gather(&self, i: usize, first: usize, held: &mut [f64], out: &mut [f64]) {
         let topo = &self.model.phases[self.phase].topology;
         let range = topo.offsets[i]..topo.offsets[i + 1];
         let rl = self.ring.row_len;
@@ -341,12 +343,12 @@ impl<'a> Incoming<'a> {
             }
             fixed!(1 2 3 4 5 6 7 8);
         }
-        self.gather_general(i, held, out);
+        self.gather_general(i, first, held, out);
     }
 
     /// [`Incoming::gather`] for packet loss and for rows of more than 8 values.
     #[inline(never)]
-    fn gather_general(&self, i: usize, held: &mut [f64], out: &mut [f64]) {
+    fn gather_general(&self, i: usize, first: usize, held: &mut [f64], out: &mut [f64]) {
         let (k, phase) = (self.k, self.phase);
         let p = &self.model.phases[phase];
         let topo = &p.topology;
@@ -364,7 +366,7 @@ impl<'a> Incoming<'a> {
                 }
             }
             Some(loss) => {
-                let base = topo.offsets[i];
+                let base = topo.offsets[first];
                 for e in range {
                     let hold = &mut held[(e - base) * rl..][..rl];
                     let link_key = ((phase as u64) << 40) | e as u64;
@@ -453,7 +455,7 @@ mod tests {
             };
             for i in 0..6 {
                 let mut out = vec![f64::NAN; rl];
-                incoming.gather(i, &mut [], &mut out);
+                incoming.gather(i, 0, &mut [], &mut out);
                 let mut want = vec![0.0; rl];
                 for (src, a, _) in topo.in_links(i) {
                     for m in 0..rl {

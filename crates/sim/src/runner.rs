@@ -463,7 +463,6 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
             plants: &self.plants,
             source: self.source,
             uses_model: self.uses_model,
-            comm: &self.comm,
             dist: &self.dist,
             cfg: &self.cfg,
             phase,
@@ -503,7 +502,6 @@ struct Ctx<'a, P, D> {
     plants: &'a [P],
     source: ReferenceMode,
     uses_model: bool,
-    comm: &'a CommModel,
     dist: &'a D,
     cfg: &'a RunConfig,
     phase: usize,
@@ -714,8 +712,6 @@ fn control_agent<P: Plant, L: ControlLaw, D: InputDisturbance>(
     } = *ctx.dims;
     let parity = (ctx.k % 2) as usize;
     let eta_cur = &o.eta[parity];
-    let topo = &ctx.comm.phases()[ctx.phase].topology;
-    let base = topo.offsets()[b.start];
     let gi = b.start + j;
     // Agent j + 2's law state and neighbour rows start loading while this one
     // computes (docs/performance.md, "prefetch").
@@ -727,10 +723,8 @@ fn control_agent<P: Plant, L: ControlLaw, D: InputDisturbance>(
     }
     match ctx.source {
         ReferenceMode::Neighbours => {
-            let lo = (topo.offsets()[gi] - base) * rl;
-            let hi = (topo.offsets()[gi + 1] - base) * rl;
             ctx.incoming
-                .gather(gi, &mut b.held[ctx.phase][lo..hi], &mut b.yr);
+                .gather(gi, b.start, &mut b.held[ctx.phase], &mut b.yr);
         }
         ReferenceMode::Leader => b.yr.copy_from_slice(&ctx.incoming.now[..rl]),
     }

@@ -341,6 +341,7 @@ impl RbfNetwork {
     /// [`Self::basis_dot_avx2`] with the weight update folded into the same pass.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
+    #[inline]
     fn basis_dot_update_avx2(
         &self,
         theta: &mut [f64],
@@ -488,8 +489,10 @@ impl Approximator for RbfNetwork {
     }
 
     /// [`Approximator::basis_dot`] and the weight update in one pass over θ (same dispatch;
-    /// bit-identical to the default, tested).
-    #[inline]
+    /// bit-identical to the default, tested). Always inlined, and the AVX2 entry inlined into
+    /// a caller compiled with AVX2 (the runner's step): the two calls cost about 50
+    /// instructions per agent-step of the paper scenario (docs/performance.md).
+    #[inline(always)]
     fn basis_dot_update(
         &self,
         theta: &mut [f64],

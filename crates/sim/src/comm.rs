@@ -320,8 +320,9 @@ impl<'a> Incoming<'a> {
 
     /// `out = Σ_j a_ij ỹ_j` for follower `i`. `held` is the hold-last-value buffer for the
     /// phase of the block of followers from `first` (links × row_len, from `first`'s first
-    /// link), used only with packet loss: only then is follower `i`'s part of it located (10
-    /// instructions per agent-step of the paper scenario, docs/performance.md).
+    /// link), used only with packet loss: only then is follower `i`'s part of it located
+    /// (40 instructions per agent-step fewer for the paper scenario, with the registers this
+    /// freed in the step, docs/performance.md).
     #[inline(always)]
     pub fn gather(&self, i: usize, first: usize, held: &mut [f64], out: &mut [f64]) {
         let topo = &self.model.phases[self.phase].topology;

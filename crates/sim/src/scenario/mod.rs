@@ -78,7 +78,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<ScenarioSpec, SimError> {
             Ok(spec)
         });
     if needs_tagged_check(&typed) {
-        // The text is valid JSON here (serde read it up to the disturbance at least).
+        // The text is valid JSON up to the disturbance at least (serde read that far).
         if let Ok(value) = serde_json::from_str::<serde_json::Value>(text) {
             tagged::check_disturbance(&value).map_err(|f| scenario_error(origin, f))?;
         }
@@ -96,12 +96,13 @@ pub fn parse_value(value: serde_json::Value, origin: &str) -> Result<ScenarioSpe
 }
 
 /// Whether the field-level checks of the `disturbance` section ([`tagged`]) should run on a
-/// typed parse's outcome: after a success (serde accepts fields of another kind on a kind
-/// without fields), and after an error inside the section (serde names the section, not
-/// the field).
+/// typed parse's outcome: after an error inside the section (serde names the section, not
+/// the field), and after a success that read the fieldless `zero` kind, the one kind where
+/// serde accepts fields it does not know. Any other success needs no second look (and
+/// `parse_str` no second parse of the text).
 fn needs_tagged_check(typed: &Result<ScenarioSpec, SimError>) -> bool {
     match typed {
-        Ok(_) => true,
+        Ok(spec) => spec.disturbance == synctrack_plant::DisturbanceSpec::Zero,
         Err(SimError::Scenario { field, .. }) => {
             field.path == "disturbance" || field.path.starts_with("disturbance.")
         }

@@ -17,7 +17,7 @@
 use crate::noise::{Stream, uniform};
 
 /// Row-normalised in-neighbour lists of the followers, with a delay per link.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Topology {
     followers: usize,
     /// In-edges of follower `i` (0-based) are `offsets[i]..offsets[i + 1]`.
@@ -28,6 +28,20 @@ pub struct Topology {
     weights: Vec<f64>,
     /// Delay of each edge, in samples.
     delays: Vec<u32>,
+    /// Whether a delay was ever set on a link (false: every entry of `delays` is 0, and the
+    /// runner reads every row from the current slot without looking at `delays`).
+    delayed: bool,
+}
+
+/// Equal when the links, weights and delays are: `delayed` is a cache of the delays.
+impl PartialEq for Topology {
+    fn eq(&self, o: &Self) -> bool {
+        self.followers == o.followers
+            && self.offsets == o.offsets
+            && self.sources == o.sources
+            && self.weights == o.weights
+            && self.delays == o.delays
+    }
 }
 
 impl Topology {
@@ -64,12 +78,14 @@ impl Topology {
             sources,
             weights,
             delays,
+            delayed: false,
         }
     }
 
     /// Every link delayed by `d` samples.
     pub fn with_uniform_delay(mut self, d: u32) -> Self {
         self.delays.iter_mut().for_each(|x| *x = d);
+        self.delayed |= d != 0;
         self
     }
 
@@ -83,6 +99,7 @@ impl Topology {
         for e in range {
             if self.sources[e] as usize == from {
                 self.delays[e] = d;
+                self.delayed |= d != 0;
                 return true;
             }
         }
@@ -286,11 +303,13 @@ impl<'a> Incoming<'a> {
     /// A row of a link without delay, of up to eight values (the usual case), is asked for by
     /// its first and last value's addresses, found by arithmetic from `now`
     /// ([`synctrack_nn::prefetch_addr`]: a hint, so no bounds check is needed); such a row
-    /// spans at most two cache lines. Delayed links and longer rows go through
-    /// [`Incoming::prefetch_row`]. At a mean in-degree of 3 this costs 55 instructions per
-    /// agent-step fewer than locating every row as `gather` does (about 150). It stays out of
-    /// line: inlined, it saved 10 more at N = 10⁴, but its code in the runner's step cost the
-    /// paper's six agents, which never prefetch, 7 per agent-step (docs/performance.md).
+    /// spans at most two cache lines. A topology none of whose links was ever delayed skips
+    /// the delays altogether, as `gather` does. Delayed links and longer rows go through
+    /// [`Incoming::prefetch_row`].
+    /// It stays out of line: inlined, it saved 10 more at N = 10⁴, but its code in the
+    /// runner's step cost the paper's six agents, which never prefetch, 7 per agent-step.
+    /// Asking for several agents' rows in one call saves its set-up, but the burst of
+    /// prefetches then stalls the step (docs/performance.md).
     #[inline(never)]
     pub fn prefetch_rows(&self, i: usize) {
         let topo = &self.model.phases[self.phase].topology;
@@ -300,6 +319,14 @@ impl<'a> Incoming<'a> {
         let now = self.now.as_ptr();
         let last = rl.saturating_sub(1);
         let short = rl <= 8;
+        if short && !topo.delayed {
+            for &src in sources {
+                let first = now.wrapping_add(src as usize * rl);
+                synctrack_nn::prefetch_addr(first);
+                synctrack_nn::prefetch_addr(first.wrapping_add(last));
+            }
+            return;
+        }
         for (&src, &d) in sources.iter().zip(delays) {
             if d == 0 && short {
                 let first = now.wrapping_add(src as usize * rl);
@@ -401,6 +428,21 @@ impl Incoming<'_> {
         out: &mut [f64; N],
     ) {
         let mut acc = [0.0; N];
+        if !topo.delayed {
+            // Every row from the current slot: the same sums in the same order, without
+            // looking at the delays (with the same shortcut in `prefetch_rows`: 1,530 → 1,476
+            // instructions per agent-step at N = 100, mean in-degree 3, 1,660 → 1,594 at
+            // N = 10⁴; docs/performance.md).
+            let rows = self.now.as_chunks::<N>().0;
+            for (&src, &a) in topo.sources[range.clone()].iter().zip(&topo.weights[range]) {
+                let src = &rows[src as usize];
+                for (o, y) in acc.iter_mut().zip(src) {
+                    *o += a * y;
+                }
+            }
+            *out = acc;
+            return;
+        }
         for e in range {
             let src: &[f64; N] = self.source_row(topo, e).try_into().expect("rows of N");
             let a = topo.weights[e];
@@ -435,7 +477,17 @@ mod tests {
     /// to `Σ_j a_ij y_j` in source order, bit for bit.
     #[test]
     fn gather_sums_the_weighted_rows_for_every_row_length() {
-        let model = CommModel::ideal(paper());
+        // Links that were never delayed take the path that ignores the delays; a link delayed
+        // and set back to 0 sends the whole topology down the per-link path. Both sum the same.
+        let mut reset = paper();
+        assert!(reset.set_link_delay(0, 1, 2) && reset.set_link_delay(0, 1, 0));
+        assert!(reset.delayed && !paper().delayed && reset == paper());
+        for model in [CommModel::ideal(paper()), CommModel::ideal(reset)] {
+            gather_sums_for_every_row_length(&model);
+        }
+    }
+
+    fn gather_sums_for_every_row_length(model: &CommModel) {
         let topo = &model.phases()[0].topology;
         for rl in 1..=10 {
             let now: Vec<f64> = (0..7 * rl).map(|v| (v as f64 * 0.37).sin() / 3.0).collect();
@@ -448,7 +500,7 @@ mod tests {
                 row_len: rl,
             };
             let incoming = Incoming {
-                model: &model,
+                model,
                 phase: 0,
                 k: 0,
                 ring: view,

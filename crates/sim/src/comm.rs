@@ -315,18 +315,29 @@ impl<'a> Incoming<'a> {
         let topo = &self.model.phases[self.phase].topology;
         let range = topo.offsets[i]..topo.offsets[i + 1];
         let rl = self.ring.row_len;
-        let (sources, delays) = (&topo.sources[range.clone()], &topo.delays[range]);
-        let now = self.now.as_ptr();
-        let last = rl.saturating_sub(1);
-        let short = rl <= 8;
-        if short && !topo.delayed {
-            for &src in sources {
+        if rl <= 8 && !topo.delayed {
+            // A leaf: the other case is a call of its own, so this one saves and restores no
+            // registers.
+            let (now, last) = (self.now.as_ptr(), rl.saturating_sub(1));
+            for &src in &topo.sources[range] {
                 let first = now.wrapping_add(src as usize * rl);
                 synctrack_nn::prefetch_addr(first);
                 synctrack_nn::prefetch_addr(first.wrapping_add(last));
             }
-            return;
+        } else {
+            self.prefetch_rows_delayed(topo, range);
         }
+    }
+
+    /// [`Incoming::prefetch_rows`] for a topology with delayed links or rows of more than
+    /// eight values.
+    #[inline(never)]
+    fn prefetch_rows_delayed(&self, topo: &Topology, range: std::ops::Range<usize>) {
+        let rl = self.ring.row_len;
+        let (sources, delays) = (&topo.sources[range.clone()], &topo.delays[range]);
+        let now = self.now.as_ptr();
+        let last = rl.saturating_sub(1);
+        let short = rl <= 8;
         for (&src, &d) in sources.iter().zip(delays) {
             if d == 0 && short {
                 let first = now.wrapping_add(src as usize * rl);

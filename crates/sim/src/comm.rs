@@ -272,6 +272,8 @@ impl<'a> RingView<'a> {
 pub(crate) struct Incoming<'a> {
     pub model: &'a CommModel,
     pub phase: usize,
+    /// `model`'s topology under `phase`, located once per pass.
+    pub topo: &'a Topology,
     pub k: u64,
     pub ring: RingView<'a>,
     pub now: &'a [f64],
@@ -312,7 +314,7 @@ impl<'a> Incoming<'a> {
     /// prefetches then stalls the step (docs/performance.md).
     #[inline(never)]
     pub fn prefetch_rows(&self, i: usize) {
-        let topo = &self.model.phases[self.phase].topology;
+        let topo = self.topo;
         let range = topo.offsets[i]..topo.offsets[i + 1];
         let rl = self.ring.row_len;
         if rl <= 8 && !topo.delayed {
@@ -363,7 +365,7 @@ impl<'a> Incoming<'a> {
     /// freed in the step, docs/performance.md).
     #[inline(always)]
     pub fn gather(&self, i: usize, first: usize, held: &mut [f64], out: &mut [f64]) {
-        let topo = &self.model.phases[self.phase].topology;
+        let topo = self.topo;
         let range = topo.offsets[i]..topo.offsets[i + 1];
         let rl = self.ring.row_len;
         if self.model.loss.is_none() && out.len() == rl {
@@ -513,6 +515,7 @@ mod tests {
             let incoming = Incoming {
                 model,
                 phase: 0,
+                topo,
                 k: 0,
                 ring: view,
                 now: &now,

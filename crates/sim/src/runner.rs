@@ -454,6 +454,7 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
         let incoming = Incoming {
             model: &self.comm,
             phase,
+            topo: &self.comm.phases()[phase].topology,
             k,
             now: view.slot(k),
             ring: view,

@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use crate::observe::{Decimation, Observer, Sample};
+use crate::observe::{BlockOutputs, Decimation, Observer, Sample};
 
 /// Tracking error of one follower.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -220,35 +220,18 @@ impl Observer for MetricsAccumulator {
         let parity = (s.k % 2) as usize;
         let mut first = 0;
         for b in s.blocks {
-            let n = b.len;
-            let (y, u, sat) = (&b.y[parity][..n], &b.u[..n], &b.saturated[..n]);
-            let (eta, ne) = (&b.eta[parity], b.eta_dim);
-            let (diag, nd) = (&b.diag, b.diag_dim);
-            let max_err = &mut self.max_err[first..first + n];
-            let sum_sq = &mut self.sum_sq[first..first + n];
-            for j in 0..n {
-                let ua = u[j].abs();
-                if counts {
-                    let e = y[j] - y_d;
-                    max_err[j] = max_acc(max_err[j], e.abs());
-                    sum_sq[j] += e * e;
-                    self.max_u_after = max_acc(self.max_u_after, ua);
-                }
-                self.max_u = max_acc(self.max_u, ua);
-                max_into(&mut self.diag_max, &diag[j * nd..(j + 1) * nd]);
-                // η₁, NaN for a plant without an internal state (as `AgentSample::eta1`).
-                let eta1 = if ne == 0 { f64::NAN } else { eta[j * ne] };
-                self.eta_min = min_acc(self.eta_min, eta1);
-                self.eta_max = max_acc(self.eta_max, eta1);
-                if sat[j] {
-                    any_sat = true;
-                    self.sat += 1;
-                    if counts {
-                        self.sat_after += 1;
-                    }
-                }
-            }
-            first += n;
+            // The law's usual one to four diagnostics run a copy of the loop compiled for
+            // their number (the same operations): the dispatch is made once per block, not
+            // once per agent (docs/performance.md).
+            let k = b.diag_dim;
+            any_sat |= match k {
+                2 if self.diag_max.len() == 2 => self.block::<2>(b, first, parity, y_d, counts),
+                1 if self.diag_max.len() == 1 => self.block::<1>(b, first, parity, y_d, counts),
+                3 if self.diag_max.len() == 3 => self.block::<3>(b, first, parity, y_d, counts),
+                4 if self.diag_max.len() == 4 => self.block::<4>(b, first, parity, y_d, counts),
+                _ => self.block::<0>(b, first, parity, y_d, counts),
+            };
+            first += b.len;
         }
         let n = s.followers() as u64;
         self.pairs += n;
@@ -260,6 +243,60 @@ impl Observer for MetricsAccumulator {
             self.first_sat.get_or_insert(s.t);
             self.last_sat = Some(s.t);
         }
+    }
+}
+
+impl MetricsAccumulator {
+    /// One block's agents of a kept sample into the accumulators; whether any saturated.
+    /// `K` is the number of diagnostics when the block and the accumulator agree on it (1 to
+    /// 4); `K = 0` takes any number (the maxima over the shorter of the two, [`max_into`]).
+    #[inline(always)]
+    fn block<const K: usize>(
+        &mut self,
+        b: &BlockOutputs,
+        first: usize,
+        parity: usize,
+        y_d: f64,
+        counts: bool,
+    ) -> bool {
+        let mut any_sat = false;
+        let n = b.len;
+        let (y, u, sat) = (&b.y[parity][..n], &b.u[..n], &b.saturated[..n]);
+        let (eta, ne) = (&b.eta[parity], b.eta_dim);
+        let (diag, nd) = (&b.diag, b.diag_dim);
+        let max_err = &mut self.max_err[first..first + n];
+        let sum_sq = &mut self.sum_sq[first..first + n];
+        for j in 0..n {
+            let ua = u[j].abs();
+            if counts {
+                let e = y[j] - y_d;
+                max_err[j] = max_acc(max_err[j], e.abs());
+                sum_sq[j] += e * e;
+                self.max_u_after = max_acc(self.max_u_after, ua);
+            }
+            self.max_u = max_acc(self.max_u, ua);
+            if K == 0 {
+                max_into(&mut self.diag_max, &diag[j * nd..(j + 1) * nd]);
+            } else {
+                let m: &mut [f64; K] = (&mut self.diag_max[..]).try_into().unwrap();
+                let v: &[f64; K] = diag[j * K..(j + 1) * K].try_into().unwrap();
+                for i in 0..K {
+                    m[i] = max_acc(m[i], v[i]);
+                }
+            }
+            // η₁, NaN for a plant without an internal state (as `AgentSample::eta1`).
+            let eta1 = if ne == 0 { f64::NAN } else { eta[j * ne] };
+            self.eta_min = min_acc(self.eta_min, eta1);
+            self.eta_max = max_acc(self.eta_max, eta1);
+            if sat[j] {
+                any_sat = true;
+                self.sat += 1;
+                if counts {
+                    self.sat_after += 1;
+                }
+            }
+        }
+        any_sat
     }
 }
 
@@ -309,7 +346,91 @@ fn max_into(m: &mut [f64], v: &[f64]) {
 
 #[cfg(test)]
 mod tests {
-    use super::{max_acc, max_into, min_acc};
+    use super::{MetricsAccumulator, max_acc, max_into, min_acc};
+    use crate::observe::{BlockOutputs, Observer, Sample};
+
+    /// Every copy of the per-block loop (one to four diagnostics, and any other number, also
+    /// when the law names fewer diagnostics than the blocks carry) gives the maxima, extremes
+    /// and counts of a direct fold over the samples with `f64::max` and `f64::min`.
+    #[test]
+    fn the_per_block_copies_match_a_direct_fold() {
+        for (nd, names) in [
+            (0, 0),
+            (1, 1),
+            (2, 2),
+            (3, 3),
+            (4, 4),
+            (5, 5),
+            (3, 2),
+            (2, 3),
+        ] {
+            let names: Vec<String> = (0..names).map(|i| format!("d{i}")).collect();
+            let lens = [3, 2];
+            let mut acc = MetricsAccumulator::new(5, 1, 0.02, names.clone());
+            let mut blocks: Vec<BlockOutputs> = lens
+                .iter()
+                .scan(0, |start, &len| {
+                    let b = BlockOutputs::new(*start, len, 1, nd);
+                    *start += len;
+                    Some(b)
+                })
+                .collect();
+            let v = |k: usize, i: usize, m: usize| ((k * 31 + i * 7 + m * 3) as f64 * 0.61).sin();
+            let (mut diag_max, mut u_max) = (vec![f64::NEG_INFINITY; names.len().min(nd)], 0.0f64);
+            let (mut eta_min, mut eta_max, mut sat) = (f64::INFINITY, f64::NEG_INFINITY, 0u64);
+            for k in 0..6u64 {
+                let parity = (k % 2) as usize;
+                for b in blocks.iter_mut() {
+                    for j in 0..b.len {
+                        let i = b.start + j;
+                        let kk = k as usize;
+                        b.y[parity][j] = v(kk, i, 0);
+                        b.u[j] = 3.0 * v(kk, i, 1);
+                        b.eta[parity][j] = v(kk, i, 2);
+                        b.saturated[j] = v(kk, i, 3) > 0.5;
+                        for m in 0..nd {
+                            b.diag[j * nd + m] = 2.0 * v(kk, i, 4 + m);
+                        }
+                        u_max = u_max.max(b.u[j].abs());
+                        eta_min = eta_min.min(b.eta[parity][j]);
+                        eta_max = eta_max.max(b.eta[parity][j]);
+                        sat += u64::from(b.saturated[j]);
+                        for (m, d) in diag_max.iter_mut().enumerate() {
+                            *d = d.max(b.diag[j * nd + m]);
+                        }
+                    }
+                }
+                let leader = [0.1 * k as f64];
+                acc.observe(&Sample {
+                    k,
+                    t: 0.01 * k as f64,
+                    leader: &leader,
+                    phase: 0,
+                    diagnostic_names: &names,
+                    blocks: &blocks,
+                    chunk: 3,
+                    followers: 5,
+                });
+            }
+            let m = acc.metrics();
+            let got: Vec<f64> = m.adaptation.maxima.iter().map(|&(_, x)| x).collect();
+            assert_eq!(
+                got[..diag_max.len()],
+                diag_max[..],
+                "nd = {nd}, names {names:?}"
+            );
+            // A diagnostic the blocks do not carry keeps its start.
+            assert!(
+                got[diag_max.len()..]
+                    .iter()
+                    .all(|&x| x == f64::NEG_INFINITY)
+            );
+            assert_eq!(m.control.max_abs_u, u_max, "nd = {nd}");
+            assert_eq!((m.internal.min, m.internal.max), (eta_min, eta_max));
+            assert_eq!(m.control.saturated_fraction, sat as f64 / 30.0);
+            assert!(sat > 0 && sat < 30, "the data saturate some agents only");
+        }
+    }
 
     /// For every accumulator that is not NaN, `max_acc` and `min_acc` are `f64::max` and
     /// `f64::min` (as values: a zero's sign is unspecified for those), NaN samples included.

@@ -320,11 +320,8 @@ impl<'a> Incoming<'a> {
         if rl <= 8 && !topo.delayed {
             // A leaf: the other case is a call of its own, so this one saves and restores no
             // registers.
-            let (now, last) = (self.now.as_ptr(), rl.saturating_sub(1));
             for &src in &topo.sources[range] {
-                let first = now.wrapping_add(src as usize * rl);
-                synctrack_nn::prefetch_addr(first);
-                synctrack_nn::prefetch_addr(first.wrapping_add(last));
+                self.prefetch_short_row(src as usize);
             }
         } else {
             self.prefetch_rows_delayed(topo, range);
@@ -335,20 +332,25 @@ impl<'a> Incoming<'a> {
     /// eight values.
     #[inline(never)]
     fn prefetch_rows_delayed(&self, topo: &Topology, range: std::ops::Range<usize>) {
-        let rl = self.ring.row_len;
+        let short = self.ring.row_len <= 8;
         let (sources, delays) = (&topo.sources[range.clone()], &topo.delays[range]);
-        let now = self.now.as_ptr();
-        let last = rl.saturating_sub(1);
-        let short = rl <= 8;
         for (&src, &d) in sources.iter().zip(delays) {
             if d == 0 && short {
-                let first = now.wrapping_add(src as usize * rl);
-                synctrack_nn::prefetch_addr(first);
-                synctrack_nn::prefetch_addr(first.wrapping_add(last));
+                self.prefetch_short_row(src as usize);
             } else {
                 self.prefetch_row(src as usize, d);
             }
         }
+    }
+
+    /// The row of `src` in `now`, of at most eight values, asked for by its first and last
+    /// value's addresses: it spans at most two cache lines.
+    #[inline(always)]
+    fn prefetch_short_row(&self, src: usize) {
+        let rl = self.ring.row_len;
+        let first = self.now.as_ptr().wrapping_add(src * rl);
+        synctrack_nn::prefetch_addr(first);
+        synctrack_nn::prefetch_addr(first.wrapping_add(rl.saturating_sub(1)));
     }
 
     /// [`Incoming::prefetch_rows`] for one row of a delayed link or of more than eight

@@ -316,31 +316,13 @@ fn min_acc(acc: f64, x: f64) -> f64 {
     if x < acc { x } else { acc }
 }
 
-/// `m[i] = m[i].max(v[i])` over the shorter of the two, compiled for the usual one to four
-/// diagnostics of a law (the paper law has two): without the loop set-up of an unknown length,
-/// about 30 instructions per agent-step less (callgrind, docs/performance.md).
+/// `m[i] = m[i].max(v[i])` over the shorter of the two: the maxima of
+/// [`MetricsAccumulator::block`]'s general copy (`K = 0`). The usual one to four diagnostics
+/// never come here: that dispatch is made once per block.
 #[inline(always)]
 fn max_into(m: &mut [f64], v: &[f64]) {
-    #[inline(always)]
-    fn fixed<const K: usize>(m: &mut [f64], v: &[f64]) -> bool {
-        match (<&mut [f64; K]>::try_from(m), <&[f64; K]>::try_from(v)) {
-            (Ok(m), Ok(v)) => {
-                for i in 0..K {
-                    m[i] = max_acc(m[i], v[i]);
-                }
-                true
-            }
-            _ => false,
-        }
-    }
-    let done = fixed::<2>(&mut *m, v)
-        || fixed::<1>(&mut *m, v)
-        || fixed::<3>(&mut *m, v)
-        || fixed::<4>(&mut *m, v);
-    if !done {
-        for (a, &b) in m.iter_mut().zip(v) {
-            *a = max_acc(*a, b);
-        }
+    for (a, &b) in m.iter_mut().zip(v) {
+        *a = max_acc(*a, b);
     }
 }
 

@@ -250,6 +250,12 @@ impl MetricsAccumulator {
     /// One block's agents of a kept sample into the accumulators; whether any saturated.
     /// `K` is the number of diagnostics when the block and the accumulator agree on it (1 to
     /// 4); `K = 0` takes any number (the maxima over the shorter of the two, [`max_into`]).
+    ///
+    /// Each accumulator takes the block's agents in their order, one accumulator after the
+    /// other, in locals written back once per block: the same operations on each as one
+    /// loop over the agents that updates all of them, so the same values, without the
+    /// reloads of the accumulators that such a loop's stores through `self` force (about
+    /// 30 instructions per agent-step of the paper scenario, docs/performance.md).
     #[inline(always)]
     fn block<const K: usize>(
         &mut self,
@@ -259,44 +265,52 @@ impl MetricsAccumulator {
         y_d: f64,
         counts: bool,
     ) -> bool {
-        let mut any_sat = false;
         let n = b.len;
         let (y, u, sat) = (&b.y[parity][..n], &b.u[..n], &b.saturated[..n]);
         let (eta, ne) = (&b.eta[parity], b.eta_dim);
         let (diag, nd) = (&b.diag, b.diag_dim);
-        let max_err = &mut self.max_err[first..first + n];
-        let sum_sq = &mut self.sum_sq[first..first + n];
-        for j in 0..n {
-            let ua = u[j].abs();
-            if counts {
-                let e = y[j] - y_d;
-                max_err[j] = max_acc(max_err[j], e.abs());
-                sum_sq[j] += e * e;
-                self.max_u_after = max_acc(self.max_u_after, ua);
+        if counts {
+            let max_err = &mut self.max_err[first..first + n];
+            let sum_sq = &mut self.sum_sq[first..first + n];
+            let mut max_u = self.max_u_after;
+            for (((&yj, &uj), me), sq) in y.iter().zip(u).zip(max_err).zip(sum_sq) {
+                let e = yj - y_d;
+                *me = max_acc(*me, e.abs());
+                *sq += e * e;
+                max_u = max_acc(max_u, uj.abs());
             }
-            self.max_u = max_acc(self.max_u, ua);
-            if K == 0 {
+            self.max_u_after = max_u;
+        }
+        self.max_u = u.iter().fold(self.max_u, |m, &uj| max_acc(m, uj.abs()));
+        if K == 0 {
+            for j in 0..n {
                 max_into(&mut self.diag_max, &diag[j * nd..(j + 1) * nd]);
-            } else {
-                let m: &mut [f64; K] = (&mut self.diag_max[..]).try_into().unwrap();
-                let v: &[f64; K] = diag[j * K..(j + 1) * K].try_into().unwrap();
+            }
+        } else {
+            let mut m: [f64; K] = self.diag_max[..].try_into().unwrap();
+            for v in diag[..n * K].chunks_exact(K) {
                 for i in 0..K {
                     m[i] = max_acc(m[i], v[i]);
                 }
             }
-            // η₁, NaN for a plant without an internal state (as `AgentSample::eta1`).
-            let eta1 = if ne == 0 { f64::NAN } else { eta[j * ne] };
-            self.eta_min = min_acc(self.eta_min, eta1);
-            self.eta_max = max_acc(self.eta_max, eta1);
-            if sat[j] {
-                any_sat = true;
-                self.sat += 1;
-                if counts {
-                    self.sat_after += 1;
-                }
-            }
+            self.diag_max.copy_from_slice(&m);
         }
-        any_sat
+        // η₁ of each agent; a plant without an internal state gives NaN (as
+        // `AgentSample::eta1`), which leaves both accumulators as they are.
+        if ne > 0 {
+            let (mut lo, mut hi) = (self.eta_min, self.eta_max);
+            for &eta1 in eta[..n * ne].iter().step_by(ne) {
+                lo = min_acc(lo, eta1);
+                hi = max_acc(hi, eta1);
+            }
+            (self.eta_min, self.eta_max) = (lo, hi);
+        }
+        let saturated = sat.iter().filter(|&&s| s).count() as u64;
+        self.sat += saturated;
+        if counts {
+            self.sat_after += saturated;
+        }
+        saturated > 0
     }
 }
 
@@ -411,6 +425,108 @@ mod tests {
             assert_eq!((m.internal.min, m.internal.max), (eta_min, eta_max));
             assert_eq!(m.control.saturated_fraction, sat as f64 / 30.0);
             assert!(sat > 0 && sat < 30, "the data saturate some agents only");
+        }
+    }
+
+    /// The tracking errors, the inputs' maxima and the saturation counts after `after`, and
+    /// η₁'s range for plants with 0, 1 and 2 internal states, against direct folds over the
+    /// samples and agents (`f64::max`, `f64::min`, sums in agent order per follower).
+    #[test]
+    fn tracking_saturation_and_eta_match_a_direct_fold() {
+        for ne in [0, 1, 2] {
+            let (n, after) = (5, 0.02);
+            let mut acc = MetricsAccumulator::new(n, 1, after, vec!["d".into()]);
+            let mut blocks = vec![
+                BlockOutputs::new(0, 3, ne, 1),
+                BlockOutputs::new(3, 2, ne, 1),
+            ];
+            let v = |k: usize, i: usize, m: usize| ((k * 17 + i * 5 + m * 11) as f64 * 0.73).sin();
+            let (mut max_err, mut sum_sq) = (vec![0.0f64; n], vec![0.0f64; n]);
+            let (mut u_max, mut u_max_after) = (0.0f64, 0.0f64);
+            let (mut eta_min, mut eta_max) = (f64::INFINITY, f64::NEG_INFINITY);
+            let (mut sat, mut sat_after, mut counted) = (0u64, 0u64, 0u64);
+            let mut first_sat = None;
+            for k in 0..7u64 {
+                let (parity, kk, t) = ((k % 2) as usize, k as usize, 0.01 * k as f64);
+                let y_d = 0.3 * v(kk, 9, 9);
+                let counts = t >= after;
+                counted += u64::from(counts);
+                for b in blocks.iter_mut() {
+                    for j in 0..b.len {
+                        let i = b.start + j;
+                        b.y[parity][j] = v(kk, i, 0);
+                        b.u[j] = 3.0 * v(kk, i, 1);
+                        // η₂ (ne = 2) spans a wider range than η₁: only η₁ must count.
+                        for m in 0..ne {
+                            b.eta[parity][j * ne + m] = (1 + 9 * m) as f64 * v(kk, i, 2 + m);
+                        }
+                        b.saturated[j] = v(kk, i, 5) > 0.4;
+                        b.diag[j] = v(kk, i, 6);
+                        let e = b.y[parity][j] - y_d;
+                        if counts {
+                            max_err[i] = max_err[i].max(e.abs());
+                            sum_sq[i] += e * e;
+                            u_max_after = u_max_after.max(b.u[j].abs());
+                            sat_after += u64::from(b.saturated[j]);
+                        }
+                        u_max = u_max.max(b.u[j].abs());
+                        if ne > 0 {
+                            eta_min = eta_min.min(b.eta[parity][j * ne]);
+                            eta_max = eta_max.max(b.eta[parity][j * ne]);
+                        }
+                        if b.saturated[j] {
+                            sat += 1;
+                            first_sat.get_or_insert(t);
+                        }
+                    }
+                }
+                let leader = [y_d];
+                let names = ["d".to_string()];
+                acc.observe(&Sample {
+                    k,
+                    t,
+                    leader: &leader,
+                    phase: 0,
+                    diagnostic_names: &names,
+                    blocks: &blocks,
+                    chunk: 3,
+                    followers: n,
+                });
+            }
+            let m = acc.metrics();
+            assert_eq!(m.tracking.samples, counted);
+            for i in 0..n {
+                let a = &m.tracking.per_agent[i];
+                assert_eq!(a.max_abs_error, max_err[i], "ne = {ne}, agent {i}");
+                assert_eq!(
+                    a.rms_error,
+                    (sum_sq[i] / counted as f64).sqrt(),
+                    "ne = {ne}"
+                );
+            }
+            assert_eq!(m.control.max_abs_u, u_max);
+            assert_eq!(m.control.max_abs_u_after, u_max_after);
+            assert!(
+                u_max_after < u_max,
+                "the first samples hold the largest input"
+            );
+            assert_eq!(m.control.saturated_fraction, sat as f64 / (7 * n) as f64);
+            let pairs_after = (counted * n as u64) as f64;
+            assert_eq!(
+                m.control.saturated_fraction_after,
+                sat_after as f64 / pairs_after
+            );
+            assert!(
+                sat_after > 0 && sat_after < sat,
+                "some saturation before and after"
+            );
+            assert_eq!(m.control.first_saturated_t, first_sat);
+            assert_eq!(
+                (m.internal.min, m.internal.max),
+                (eta_min, eta_max),
+                "ne = {ne}"
+            );
+            assert_eq!(ne == 0, eta_min == f64::INFINITY, "no η, no range");
         }
     }
 

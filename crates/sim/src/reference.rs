@@ -6,7 +6,7 @@
 //! Its state is `x_d = (y_d, …, y_d^(ρ−1))`; the leader broadcasts `x_d` and the filter's
 //! right-hand side `y_d^(ρ)` at the sample instant.
 
-use crate::integrate::Rhs;
+use crate::integrate::{Integrator, Rhs, Scratch};
 
 /// A desired-trajectory generator. The runner owns its state vector and integrates it over
 /// each period with the same integrator as the plants (so a generator is an ODE
@@ -39,12 +39,28 @@ pub trait Reference: Send + Sync {
     fn rhs(&self, t: f64, z: &[f64], dz: &mut [f64]);
     /// The broadcast row `(y_d, y_d', …, y_d^(ρ))` at time `t` and state `z`.
     fn output(&self, t: f64, z: &[f64], out: &mut [f64]);
+    /// The generator's state `z` advanced from `t` over one sample period `dt` by
+    /// `integrator` (`scratch` sized for [`Reference::state_dim`]). The default integrates
+    /// [`Reference::rhs`], compiled for the implementing type (its `rhs` called directly,
+    /// not through the trait object the runner holds). An override must give the same
+    /// values; [`FilterReference`]'s does, with its order-4 right-hand side inlined.
+    fn advance(
+        &self,
+        integrator: &Integrator,
+        t: f64,
+        dt: f64,
+        z: &mut [f64],
+        scratch: &mut Scratch,
+    ) -> Result<(), String> {
+        integrator.advance(&ReferenceRhs(self), t, dt, z, scratch)
+    }
 }
 
 /// Adapter so a reference can be integrated like any other system.
-pub(crate) struct ReferenceRhs<'a>(pub &'a dyn Reference);
+pub(crate) struct ReferenceRhs<'a, R: ?Sized = dyn Reference>(pub &'a R);
 
-impl Rhs for ReferenceRhs<'_> {
+impl<R: Reference + ?Sized> Rhs for ReferenceRhs<'_, R> {
+    #[inline(always)]
     fn eval(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         self.0.rhs(t, x, dx);
     }
@@ -205,6 +221,23 @@ impl Reference for FilterReference {
         dz[..r - 1].copy_from_slice(&z[1..r]);
         dz[r - 1] = self.highest(t, z);
     }
+    /// The paper's order 4 integrates [`Filter4`], whose right-hand side inlines into the
+    /// integrator's stages (the same operations as [`Reference::rhs`]'s: the same values);
+    /// any other order takes the default.
+    fn advance(
+        &self,
+        integrator: &Integrator,
+        t: f64,
+        dt: f64,
+        z: &mut [f64],
+        scratch: &mut Scratch,
+    ) -> Result<(), String> {
+        if self.a.len() == 4 {
+            integrator.advance(&Filter4(self), t, dt, z, scratch)
+        } else {
+            integrator.advance(&ReferenceRhs(self), t, dt, z, scratch)
+        }
+    }
     fn output(&self, t: f64, z: &[f64], out: &mut [f64]) {
         if let (Ok(z4), Ok(out5)) = (
             <&[f64; 4]>::try_from(z),
@@ -220,6 +253,23 @@ impl Reference for FilterReference {
     }
 }
 
+/// A [`FilterReference`] of order 4 as the integrator's system: [`Reference::rhs`]'s
+/// fixed-size path, with the order known.
+struct Filter4<'a>(&'a FilterReference);
+
+impl Rhs for Filter4<'_> {
+    #[inline(always)]
+    fn eval(&self, t: f64, z: &[f64], dz: &mut [f64]) {
+        let (z4, dz4): (&[f64; 4], &mut [f64; 4]) = (z.try_into().unwrap(), dz.try_into().unwrap());
+        let a: &[f64; 4] = self.0.a[..].try_into().unwrap();
+        let mut top = self.0.gain * self.0.input.at(t);
+        for (am, zm) in a.iter().zip(z4) {
+            top -= am * zm;
+        }
+        *dz4 = [z4[1], z4[2], z4[3], top];
+    }
+}
+
 impl FilterReference {
     /// [`FilterReference::highest`] for a filter of order 4 (`None` for another order),
     /// inlined with the length known.
@@ -232,6 +282,7 @@ impl FilterReference {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrate::Integrator;
     use crate::integrate::{Scratch, rk4_advance};
 
     const PAPER_DEN: [f64; 5] = [1.0, 12.6, 64.19, 154.35, 150.056];
@@ -251,6 +302,51 @@ mod tests {
         let mut w = Scratch::new(z.len());
         for k in 0..steps {
             rk4_advance(&ReferenceRhs(f), k as f64 * dt, dt, 1, z, &mut w);
+        }
+    }
+
+    /// `advance` (the order-4 [`Filter4`], the default for the other orders) gives the bits
+    /// of integrating `rhs` through the trait object, as the runner did before it called
+    /// `advance`: RK4 with one and three substeps, and Dormand–Prince.
+    #[test]
+    fn advance_matches_integrating_rhs_through_the_trait_object() {
+        let input = Sinusoid {
+            offset: 5.5,
+            amplitude: 0.7,
+            frequency: 1.1,
+            phase: 0.3,
+        };
+        let dens: [&[f64]; 3] = [
+            &[1.0, 6.0, 11.0, 6.0],
+            &PAPER_DEN,
+            &[1.0, 15.0, 85.0, 225.0, 274.0, 120.0],
+        ];
+        let integrators = [
+            Integrator::Rk4 { substeps: 1 },
+            Integrator::Rk4 { substeps: 3 },
+            Integrator::DormandPrince {
+                rtol: 1e-9,
+                atol: 1e-12,
+            },
+        ];
+        for den in dens {
+            let f = FilterReference::new(den, 2.5, input).unwrap();
+            let r = den.len() - 1;
+            for integrator in integrators {
+                let (mut a, mut b) = (vec![0.0; r], vec![0.0; r]);
+                let (mut wa, mut wb) = (Scratch::new(r), Scratch::new(r));
+                let dt = 0.01;
+                for k in 0..300 {
+                    let t = k as f64 * dt;
+                    f.advance(&integrator, t, dt, &mut a, &mut wa).unwrap();
+                    integrator
+                        .advance(&ReferenceRhs(&f as &dyn Reference), t, dt, &mut b, &mut wb)
+                        .unwrap();
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&a), bits(&b), "order {r}, {integrator:?}, k = {k}");
+                }
+                assert!(a[0] > 0.05, "the state has moved from 0: {a:?}");
+            }
         }
     }
 

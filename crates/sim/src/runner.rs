@@ -33,7 +33,7 @@ use crate::error::{Divergence, SimError};
 use crate::integrate::{Integrator, Rhs, Scratch};
 use crate::noise::MeasurementNoise;
 use crate::observe::{BlockOutputs, Observer, Sample};
-use crate::reference::{Reference, ReferenceRhs};
+use crate::reference::Reference;
 
 /// An additive input-channel disturbance `d_i(t)` (the plant sees `u_i + d_i(t)`).
 pub trait InputDisturbance: Send + Sync {
@@ -424,10 +424,14 @@ impl<P: Plant, L: ControlLaw, D: InputDisturbance> Runner<P, L, D> {
                     reason,
                 }));
             }
-            let rs = ReferenceRhs(self.reference.as_ref());
-            self.cfg
-                .integrator
-                .advance(&rs, t, dt, &mut self.ref_state, &mut self.ref_scratch)
+            self.reference
+                .advance(
+                    &self.cfg.integrator,
+                    t,
+                    dt,
+                    &mut self.ref_state,
+                    &mut self.ref_scratch,
+                )
                 .map_err(|reason| SimError::Integrator {
                     t,
                     agent: 0,

@@ -221,9 +221,9 @@ impl Reference for FilterReference {
         dz[..r - 1].copy_from_slice(&z[1..r]);
         dz[r - 1] = self.highest(t, z);
     }
-    /// The paper's order 4 integrates [`Filter4`], whose right-hand side inlines into the
-    /// integrator's stages (the same operations as [`Reference::rhs`]'s: the same values);
-    /// any other order takes the default.
+    /// The paper's order 4 integrates its companion form with the order known, so that the
+    /// right-hand side inlines into the integrator's stages (the same operations as
+    /// [`Reference::rhs`]'s: the same values); any other order takes the default.
     fn advance(
         &self,
         integrator: &Integrator,

@@ -313,16 +313,17 @@ pub fn bench(opts: &Options) -> Result<()> {
             1e9 / med
         );
         if *n >= 10_000 && cpus >= 2 {
+            // The efficiency is against the median of the 1-thread rounds: against one of
+            // them, a round that ran slow could make it read over 100 %.
             let r = &last_run[i];
-            let rate = steps_per_s(r);
             let r2 = run(&bin, s, &out.join(format!("n{n}-t2")), Some(2))?;
             let rate2 = steps_per_s(&r2);
             let same = outputs_equal(r, &r2)?;
             let _ = writeln!(
                 table,
-                "| runner, N = {n}, 2 threads | {:.1} ns per agent-step; parallel efficiency {:.0} % (against the last 1-thread round); outputs identical to 1 thread: {} |",
+                "| runner, N = {n}, 2 threads | {:.1} ns per agent-step; parallel efficiency {:.0} % (against the 1-thread median); outputs identical to 1 thread: {} |",
                 1e9 / rate2,
-                100.0 * rate2 / rate / 2.0,
+                100.0 * rate2 * med / 1e9 / 2.0,
                 if same { "yes" } else { "**no**" }
             );
             if !same {

@@ -62,7 +62,23 @@ struct Gains {
     variant: LawVariant,
     rho: usize,
     internal_dim: usize,
+    /// Which copy of [`SyncLaw::prepare_sized`] compiled for fixed sizes this law runs:
+    /// the index of `(ρ, dim η)` in [`PREPARE_SIZES`], chosen once here instead of at
+    /// every sample; `None` for other sizes (the general copy).
+    prepare_copy: Option<u8>,
 }
+
+/// The `(ρ, dim η)` that [`SyncLaw::prepare`] runs a copy compiled for.
+const PREPARE_SIZES: [(usize, usize); 8] = [
+    (1, 0),
+    (1, 1),
+    (2, 0),
+    (2, 1),
+    (3, 0),
+    (3, 1),
+    (4, 0),
+    (4, 1),
+];
 
 impl<A: Approximator + ?Sized> SyncLaw<A> {
     /// Build one agent's law from validated parameters, the shared approximator and the
@@ -104,6 +120,11 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
                 variant: p.variant,
                 rho,
                 internal_dim,
+                prepare_copy: PREPARE_SIZES
+                    .iter()
+                    .position(|&sizes| sizes == (rho, internal_dim))
+                    .filter(|_| p.lambda.len() + 1 == rho)
+                    .map(|i| i as u8),
             }),
             buf: vec![0.0; 2 * l + n].into_boxed_slice(),
             l,
@@ -140,35 +161,29 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
     /// Steps 1–2 of a sample: Z into its buffer, and s. The usual small sizes (ρ ≤ 4,
     /// dim η ≤ 1) run a copy compiled for them ([`Self::prepare_sized`]): the same operations
     /// in the same order, without most of the loop set-up of unknown lengths (about 35
-    /// instructions per agent-step of the paper scenario, docs/performance.md).
+    /// instructions per agent-step of the paper scenario, docs/performance.md). The copy is
+    /// chosen when the law is built (`Gains::prepare_copy`) instead of from ρ and dim η at
+    /// every sample (6 instructions per agent-step of the paper scenario). The observation's
+    /// lengths are still tested: with them known, the copy loses its bounds checks (without
+    /// the test the paper scenario took 17 instructions per agent-step more).
     #[inline(always)]
     fn prepare(&mut self, obs: &Observation<'_>) -> f64 {
         macro_rules! fixed {
-            ($(($r:literal, $m:literal)),*) => {
-                match (self.gains.rho, self.gains.internal_dim) {
-                    $(($r, $m)
-                        if obs.x.len() == $r
-                            && obs.eta.len() == $m
-                            && obs.reference.len() > $r
-                            && self.gains.lambda.len() == $r - 1 =>
+            ($($i:literal)*) => {
+                match self.gains.prepare_copy {
+                    $(Some($i)
+                        if obs.x.len() == PREPARE_SIZES[$i].0
+                            && obs.eta.len() == PREPARE_SIZES[$i].1
+                            && obs.reference.len() > PREPARE_SIZES[$i].0 =>
                     {
-                        return self.prepare_sized(obs, $r, $m)
+                        let (rho, m) = PREPARE_SIZES[$i];
+                        self.prepare_sized(obs, rho, m)
                     })*
-                    _ => {}
+                    _ => self.prepare_any(obs),
                 }
             };
         }
-        fixed!(
-            (1, 0),
-            (1, 1),
-            (2, 0),
-            (2, 1),
-            (3, 0),
-            (3, 1),
-            (4, 0),
-            (4, 1)
-        );
-        self.prepare_any(obs)
+        fixed!(0 1 2 3 4 5 6 7)
     }
 
     /// [`Self::prepare`] for any sizes, out of line.
@@ -483,7 +498,7 @@ mod tests {
             }
             c[..c.len() - 1].iter().map(|v| v * 1.1).collect()
         };
-        for (rho, m) in [(1, 0), (1, 1), (2, 1), (3, 0), (4, 1), (5, 2)] {
+        for (rho, m) in PREPARE_SIZES.into_iter().chain([(5, 2)]) {
             let p = SyncLawParams {
                 lambda: binomial(rho),
                 k: 1.0,
@@ -499,6 +514,9 @@ mod tests {
             let valid = p.validate().unwrap();
             let nn = Arc::new(Zero(2 * rho + m + 1));
             let mut a = SyncLaw::new(&valid, Arc::clone(&nn), m).unwrap();
+            // the copy compiled for these sizes, chosen when the law is built; none for 5, 2
+            let chosen = a.gains.prepare_copy.map(|i| PREPARE_SIZES[usize::from(i)]);
+            assert_eq!(chosen, (rho < 5).then_some((rho, m)));
             let mut b = a.clone();
             let v = |i: usize| 0.1 + (i as f64) * std::f64::consts::PI / 7.0;
             let x: Vec<f64> = (0..rho).map(v).collect();

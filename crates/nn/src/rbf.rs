@@ -52,6 +52,23 @@ pub struct RbfNetwork {
     /// `−|c'_k|²` of the shifted centres `c'_k = c_k / w − m`, one per centre, padded with
     /// zeros to whole blocks of [`LANES`].
     neg_norm: Vec<f64>,
+    /// Whether this CPU has AVX2 and FMA, detected when the network was built: the basis
+    /// methods' dispatch reads it instead of the standard library's detection at every call
+    /// (two cached atomics and their tests: 12 instructions per agent-step of the paper
+    /// scenario, docs/performance.md).
+    avx2_fma: bool,
+}
+
+/// Whether this CPU has AVX2 and FMA (run-time detection).
+fn has_avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 /// Centres per block of the basis kernel: two AVX2 registers of accumulators, which stay in
@@ -151,6 +168,7 @@ impl RbfNetwork {
             centres_c,
             shift,
             neg_norm,
+            avx2_fma: has_avx2_fma(),
         })
     }
 
@@ -460,10 +478,9 @@ impl Approximator for RbfNetwork {
     #[inline]
     fn basis(&self, z: &[f64], psi: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: `basis_avx2` only requires the AVX2 instruction set, detected just now
-            // on this CPU (the detection is cached after the first call).
+        if self.avx2_fma {
+            // SAFETY: `basis_avx2` only requires AVX2 and FMA, which `avx2_fma` says this CPU
+            // has (detected at run time when the network was built).
             #[allow(unsafe_code)]
             unsafe {
                 self.basis_avx2(z, psi)
@@ -478,10 +495,9 @@ impl Approximator for RbfNetwork {
     #[inline]
     fn basis_dot(&self, theta: &[f64], z: &[f64], psi: &mut [f64]) -> (f64, f64) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: `basis_dot_avx2` only requires the AVX2 instruction set, detected just
-            // now on this CPU.
+        if self.avx2_fma {
+            // SAFETY: `basis_dot_avx2` only requires AVX2 and FMA, which `avx2_fma` says this
+            // CPU has (detected at run time when the network was built).
             #[allow(unsafe_code)]
             return unsafe { self.basis_dot_avx2(theta, z, psi) };
         }
@@ -502,10 +518,9 @@ impl Approximator for RbfNetwork {
         c: f64,
     ) -> (f64, f64) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: `basis_dot_update_avx2` only requires the AVX2 instruction set,
-            // detected just now on this CPU.
+        if self.avx2_fma {
+            // SAFETY: `basis_dot_update_avx2` only requires AVX2 and FMA, which `avx2_fma`
+            // says this CPU has (detected at run time when the network was built).
             #[allow(unsafe_code)]
             return unsafe { self.basis_dot_update_avx2(theta, z, psi, a, c) };
         }

@@ -221,9 +221,12 @@ impl Reference for FilterReference {
         dz[..r - 1].copy_from_slice(&z[1..r]);
         dz[r - 1] = self.highest(t, z);
     }
-    /// The paper's order 4 integrates its companion form with the order known, so that the
-    /// right-hand side inlines into the integrator's stages (the same operations as
-    /// [`Reference::rhs`]'s: the same values); any other order takes the default.
+    /// The paper's order 4 integrates its companion form with the order known: with RK4,
+    /// the stages written out (the input formed once per distinct stage time, 8
+    /// instructions per agent-step of the paper scenario fewer than through the
+    /// integrator), with Dormand–Prince through the integrator with the right-hand side
+    /// inlined. Both are [`Reference::rhs`]'s operations: the same values. Any other order
+    /// takes the default.
     fn advance(
         &self,
         integrator: &Integrator,
@@ -232,7 +235,14 @@ impl Reference for FilterReference {
         z: &mut [f64],
         scratch: &mut Scratch,
     ) -> Result<(), String> {
-        if self.a.len() == 4 {
+        if let (Integrator::Rk4 { substeps }, Ok(z4), Ok(a)) = (
+            *integrator,
+            <&mut [f64; 4]>::try_from(&mut *z),
+            <&[f64; 4]>::try_from(&self.a[..]),
+        ) {
+            self.rk4_order4(a, t, dt, substeps, z4);
+            Ok(())
+        } else if self.a.len() == 4 {
             integrator.advance(&Filter4(self), t, dt, z, scratch)
         } else {
             integrator.advance(&ReferenceRhs(self), t, dt, z, scratch)
@@ -271,6 +281,38 @@ impl Rhs for Filter4<'_> {
 }
 
 impl FilterReference {
+    /// `rk4_advance` of [`Filter4`] written out: the same stage times, operations and order,
+    /// so the same bits (tested), with the input `h_ref` formed once at `t + h/2` for the
+    /// two stages there instead of looked up twice, and without the integrator's dispatch.
+    #[inline(always)]
+    fn rk4_order4(&self, a: &[f64; 4], t0: f64, dt: f64, substeps: u32, x: &mut [f64; 4]) {
+        let f = |hr: f64, z: &[f64; 4]| {
+            let mut top = self.gain * hr;
+            for (am, zm) in a.iter().zip(z) {
+                top -= am * zm;
+            }
+            [z[1], z[2], z[3], top]
+        };
+        let h = dt / f64::from(substeps);
+        for j in 0..substeps {
+            let t = t0 + f64::from(j) * h;
+            let half = 0.5 * h;
+            let (h0, h_half, h1) = (
+                self.input.at(t),
+                self.input.at(t + half),
+                self.input.at(t + h),
+            );
+            let k1 = f(h0, x);
+            let k2 = f(h_half, &std::array::from_fn(|i| x[i] + half * k1[i]));
+            let k3 = f(h_half, &std::array::from_fn(|i| x[i] + half * k2[i]));
+            let k4 = f(h1, &std::array::from_fn(|i| x[i] + h * k3[i]));
+            let sixth = h / 6.0;
+            for i in 0..4 {
+                x[i] += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            }
+        }
+    }
+
     /// [`FilterReference::highest`] for a filter of order 4 (`None` for another order),
     /// inlined with the length known.
     #[inline(always)]
@@ -305,9 +347,10 @@ mod tests {
         }
     }
 
-    /// `advance` (the order-4 [`Filter4`], the default for the other orders) gives the bits
-    /// of integrating `rhs` through the trait object, as the runner did before it called
-    /// `advance`: RK4 with one and three substeps, and Dormand–Prince.
+    /// `advance` (for order 4 the written-out RK4 and [`Filter4`] through Dormand–Prince, the
+    /// default for the other orders) gives the bits of integrating `rhs` through the trait
+    /// object, as the runner did before it called `advance`: RK4 with one and three
+    /// substeps, and Dormand–Prince.
     #[test]
     fn advance_matches_integrating_rhs_through_the_trait_object() {
         let input = Sinusoid {

@@ -179,18 +179,20 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
                         let (rho, m) = PREPARE_SIZES[$i];
                         self.prepare_sized(obs, rho, m)
                     })*
-                    _ => self.prepare_any(obs),
+                    _ => self.prepare_any(*obs),
                 }
             };
         }
         fixed!(0 1 2 3 4 5 6 7)
     }
 
-    /// [`Self::prepare`] for any sizes, out of line.
+    /// [`Self::prepare`] for any sizes, out of line. The observation comes by value, copied
+    /// on this path only: taken by reference, it had to be built in memory before the
+    /// choice of copy, at every sample (3 instructions per agent-step of the paper scenario).
     #[inline(never)]
-    fn prepare_any(&mut self, obs: &Observation<'_>) -> f64 {
+    fn prepare_any(&mut self, obs: Observation<'_>) -> f64 {
         let (rho, m) = (self.gains.rho, self.gains.internal_dim);
-        self.prepare_sized(obs, rho, m)
+        self.prepare_sized(&obs, rho, m)
     }
 
     /// [`Self::prepare`]'s work for `ρ = rho`, `dim η = m`. Inlined with constant sizes (after
@@ -528,7 +530,7 @@ mod tests {
                 eta: &eta,
                 reference: &reference,
             };
-            let (sa, sb) = (a.prepare(&obs), b.prepare_any(&obs));
+            let (sa, sb) = (a.prepare(&obs), b.prepare_any(obs));
             assert_eq!(sa.to_bits(), sb.to_bits(), "ρ = {rho}, m = {m}: s");
             let bits = |z: &[f64]| z.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
             assert_eq!(

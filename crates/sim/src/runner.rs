@@ -712,9 +712,9 @@ fn control_agent<P: Plant, L: ControlLaw, D: InputDisturbance>(
     o: &mut BlockOutputs,
     j: usize,
 ) {
-    let Dims {
-        n, rho, ne, rl, nd, ..
-    } = *ctx.dims;
+    // The sizes read where they are used: destructured into locals here, LLVM kept them
+    // across the law's code by spilling them to the stack at every agent.
+    let d = ctx.dims;
     let parity = (ctx.k % 2) as usize;
     let eta_cur = &o.eta[parity];
     let gi = b.start + j;
@@ -731,21 +731,21 @@ fn control_agent<P: Plant, L: ControlLaw, D: InputDisturbance>(
             ctx.incoming
                 .gather(gi, b.start, &mut b.held[ctx.phase], &mut b.yr);
         }
-        ReferenceMode::Leader => b.yr.copy_from_slice(&ctx.incoming.now[..rl]),
+        ReferenceMode::Leader => b.yr.copy_from_slice(&ctx.incoming.now[..d.rl]),
     }
-    let row = &ctx.incoming.now[(gi + 1) * rl..][..rl];
+    let row = &ctx.incoming.now[(gi + 1) * d.rl..][..d.rl];
     let obs = Observation {
         t: ctx.t,
-        x: &row[..rho],
-        eta: &eta_cur[j * ne..(j + 1) * ne],
+        x: &row[..d.rho],
+        eta: &eta_cur[j * d.ne..(j + 1) * d.ne],
         reference: &b.yr,
     };
-    let diag = &mut o.diag[j * nd..(j + 1) * nd];
+    let diag = &mut o.diag[j * d.nd..(j + 1) * d.nd];
     let law = &mut b.laws[j];
     // control, diagnostics (before adaptation), adapt; the last sample does not adapt.
     let out = if ctx.uses_model {
         // The oracle normal form at the state of t_k (x is advanced only below).
-        let (bm, gm) = ctx.plants[gi].normal_form(&b.x[j * n..(j + 1) * n]);
+        let (bm, gm) = ctx.plants[gi].normal_form(&b.x[j * d.n..(j + 1) * d.n]);
         let out = law.control_with_model(&obs, ModelValues { b: bm, g: gm });
         law.diagnostics(diag);
         if !ctx.last {

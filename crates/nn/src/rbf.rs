@@ -54,7 +54,7 @@ pub struct RbfNetwork {
     neg_norm: Vec<f64>,
     /// Whether this CPU has AVX2 and FMA, detected when the network was built: the basis
     /// methods' dispatch reads it instead of the standard library's detection at every call
-    /// (two cached atomics and their tests: 12 instructions per agent-step of the paper
+    /// (two cached atomics and their tests: 8 instructions per agent-step of the paper
     /// scenario, docs/performance.md).
     avx2_fma: bool,
 }

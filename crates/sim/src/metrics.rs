@@ -254,8 +254,8 @@ impl MetricsAccumulator {
     /// Each accumulator takes the block's agents in their order, one accumulator after the
     /// other, in locals written back once per block: the same operations on each as one
     /// loop over the agents that updates all of them, so the same values, without the
-    /// reloads of the accumulators that such a loop's stores through `self` force (about
-    /// 30 instructions per agent-step of the paper scenario, docs/performance.md).
+    /// reloads of the accumulators that such a loop's stores through `self` force (12
+    /// instructions per agent-step of the paper scenario, docs/performance.md).
     #[inline(always)]
     fn block<const K: usize>(
         &mut self,

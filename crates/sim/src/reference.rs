@@ -43,7 +43,7 @@ pub trait Reference: Send + Sync {
     /// `integrator` (`scratch` sized for [`Reference::state_dim`]). The default integrates
     /// [`Reference::rhs`], compiled for the implementing type (its `rhs` called directly,
     /// not through the trait object the runner holds). An override must give the same
-    /// values; [`FilterReference`]'s does, with its order-4 right-hand side inlined.
+    /// values; [`FilterReference`]'s does, for order 4 (RK4 written out).
     fn advance(
         &self,
         integrator: &Integrator,

@@ -123,7 +123,6 @@ impl<A: Approximator + ?Sized> SyncLaw<A> {
                 prepare_copy: PREPARE_SIZES
                     .iter()
                     .position(|&sizes| sizes == (rho, internal_dim))
-                    .filter(|_| p.lambda.len() + 1 == rho)
                     .map(|i| i as u8),
             }),
             buf: vec![0.0; 2 * l + n].into_boxed_slice(),

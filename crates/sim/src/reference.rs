@@ -189,12 +189,22 @@ impl FilterReference {
 
     #[inline(always)]
     fn highest(&self, t: f64, z: &[f64]) -> f64 {
-        let mut acc = self.gain * self.input.at(t);
-        for (am, zm) in self.a.iter().zip(z) {
-            acc -= am * zm;
-        }
-        acc
+        companion_top(self.gain, self.input.at(t), self.a.iter().zip(z))
     }
+}
+
+/// The companion form's last derivative `gain·h − Σ_m a_m z_m` for the input value `h`,
+/// summed from m = 0 up over the pairs `(a_m, z_m)`: the one sum of
+/// [`FilterReference::highest`] and of its order-4 RK4. It takes the pairs as an iterator
+/// so that the RK4's, over arrays, keeps its length known (over slices, 2.5 instructions per
+/// agent-step of the paper scenario more).
+#[inline(always)]
+fn companion_top<'a>(gain: f64, h: f64, terms: impl Iterator<Item = (&'a f64, &'a f64)>) -> f64 {
+    let mut acc = gain * h;
+    for (am, zm) in terms {
+        acc -= am * zm;
+    }
+    acc
 }
 
 impl Reference for FilterReference {
@@ -221,12 +231,10 @@ impl Reference for FilterReference {
         dz[..r - 1].copy_from_slice(&z[1..r]);
         dz[r - 1] = self.highest(t, z);
     }
-    /// The paper's order 4 integrates its companion form with the order known: with RK4,
-    /// the stages written out (the input formed once per distinct stage time, 8
-    /// instructions per agent-step of the paper scenario fewer than through the
-    /// integrator), with Dormand–Prince through the integrator with the right-hand side
-    /// inlined. Both are [`Reference::rhs`]'s operations: the same values. Any other order
-    /// takes the default.
+    /// The paper's order 4 with RK4 runs the stages written out, with the order known and
+    /// the input formed once per distinct stage time ([`Reference::rhs`]'s operations: the
+    /// same values; 44 instructions per agent-step of the paper scenario fewer than the
+    /// default, measured). Any other order or integrator takes the default.
     fn advance(
         &self,
         integrator: &Integrator,
@@ -242,8 +250,6 @@ impl Reference for FilterReference {
         ) {
             self.rk4_order4(a, t, dt, substeps, z4);
             Ok(())
-        } else if self.a.len() == 4 {
-            integrator.advance(&Filter4(self), t, dt, z, scratch)
         } else {
             integrator.advance(&ReferenceRhs(self), t, dt, z, scratch)
         }
@@ -263,35 +269,20 @@ impl Reference for FilterReference {
     }
 }
 
-/// A [`FilterReference`] of order 4 as the integrator's system: [`Reference::rhs`]'s
-/// fixed-size path, with the order known.
-struct Filter4<'a>(&'a FilterReference);
-
-impl Rhs for Filter4<'_> {
-    #[inline(always)]
-    fn eval(&self, t: f64, z: &[f64], dz: &mut [f64]) {
-        let (z4, dz4): (&[f64; 4], &mut [f64; 4]) = (z.try_into().unwrap(), dz.try_into().unwrap());
-        let a: &[f64; 4] = self.0.a[..].try_into().unwrap();
-        let mut top = self.0.gain * self.0.input.at(t);
-        for (am, zm) in a.iter().zip(z4) {
-            top -= am * zm;
-        }
-        *dz4 = [z4[1], z4[2], z4[3], top];
-    }
-}
-
 impl FilterReference {
-    /// `rk4_advance` of [`Filter4`] written out: the same stage times, operations and order,
-    /// so the same bits (tested), with the input `h_ref` formed once at `t + h/2` for the
-    /// two stages there instead of looked up twice, and without the integrator's dispatch.
+    /// `rk4_advance` of [`Reference::rhs`] for order 4 written out: the same stage times,
+    /// operations and order, so the same bits (tested), with the input `h_ref` formed once
+    /// at `t + h/2` for the two stages there instead of looked up twice, and without the
+    /// integrator's dispatch.
     #[inline(always)]
     fn rk4_order4(&self, a: &[f64; 4], t0: f64, dt: f64, substeps: u32, x: &mut [f64; 4]) {
         let f = |hr: f64, z: &[f64; 4]| {
-            let mut top = self.gain * hr;
-            for (am, zm) in a.iter().zip(z) {
-                top -= am * zm;
-            }
-            [z[1], z[2], z[3], top]
+            [
+                z[1],
+                z[2],
+                z[3],
+                companion_top(self.gain, hr, a.iter().zip(z)),
+            ]
         };
         let h = dt / f64::from(substeps);
         for j in 0..substeps {
@@ -347,10 +338,9 @@ mod tests {
         }
     }
 
-    /// `advance` (for order 4 the written-out RK4 and [`Filter4`] through Dormand–Prince, the
-    /// default for the other orders) gives the bits of integrating `rhs` through the trait
-    /// object, as the runner did before it called `advance`: RK4 with one and three
-    /// substeps, and Dormand–Prince.
+    /// `advance` (for order 4 with RK4 the written-out stages, otherwise the default) gives
+    /// the bits of integrating `rhs` through the trait object, as the runner did before it
+    /// called `advance`: RK4 with one and three substeps, and Dormand–Prince.
     #[test]
     fn advance_matches_integrating_rhs_through_the_trait_object() {
         let input = Sinusoid {

@@ -74,14 +74,81 @@ pub fn sin(x: f64) -> f64 {
         // sin x rounds to x (and keeps the sign of a zero)
         x
     } else if a <= FRAC_PI_4 {
-        let z = x * x;
-        let w = z * z;
-        let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-        let v = z * x;
-        x + v * (S1 + z * r)
+        sin_kernel(x)
     } else {
         x.sin()
     }
+}
+
+/// fdlibm's `__kernel_sin(x, 0, 0)`: sin x for |x| ≤ π/4 (a little beyond, as close).
+#[inline(always)]
+fn sin_kernel(x: f64) -> f64 {
+    let z = x * x;
+    let w = z * z;
+    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let v = z * x;
+    x + v * (S1 + z * r)
+}
+
+/// fdlibm's `__kernel_cos(x, 0)`: cos x for |x| ≤ π/4 (a little beyond, as close).
+#[inline(always)]
+fn cos_kernel(x: f64) -> f64 {
+    let z = x * x;
+    let w = z * z;
+    let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let one_minus = 1.0 - hz;
+    one_minus + (((1.0 - one_minus) - hz) + z * r)
+}
+
+/// `π/2` in two parts, fdlibm's `pio2_1` (its first 33 bits, so that `n·PIO2_HI` is exact
+/// for |n| < 2²⁰) and `pio2_1t` (the next 53): their sum is π/2 to within 4·10⁻²⁷.
+const PIO2_HI: f64 = f64::from_bits(0x3FF9_21FB_5440_0000); // 1.57079632673412561417e+0
+const PIO2_LO: f64 = f64::from_bits(0x3DD0_B461_1A62_6331); // 6.07710050650619224932e-11
+/// 1.5·2⁵²: added to a value of magnitude below 2⁵¹, it rounds the value to the nearest
+/// integer and leaves that integer in the low bits of the sum's mantissa.
+const ROUND: f64 = 6_755_399_441_055_744.0;
+/// Where [`sin_reduced`] stops reducing and calls libm: |x| < 2¹⁷ (quadrant numbers below
+/// 2¹⁷·2/π < 2²⁰, so that `n·PIO2_HI` is exact).
+const REDUCE_MAX: f64 = 131_072.0;
+
+/// `sin x` for |x| < 2¹⁷ without a libm call: `x = n·π/2 + r` with |r| ≲ π/4 (a Cody–Waite
+/// reduction with π/2 in two parts, as fdlibm's `__ieee754_rem_pio2` does for such
+/// arguments), then [`sin`] or [`cos`] of `r` by the quadrant `n mod 4`. Beyond 2¹⁷, and for
+/// NaN and infinities, [`f64::sin`].
+///
+/// Accuracy: the reduced argument is off by at most half an ulp of `r` plus 10⁻²⁰, and the
+/// kernels are within 1 ulp; so the result is within about 2 ulp of libm's, and within
+/// 2.3·10⁻¹⁶ absolutely (tested on a grid and on random points of |x| < 2¹⁷, `tests/trig.rs`,
+/// where the worst seen is 1 ulp and 1.1·10⁻¹⁶).
+/// No fused multiply-add: the same bits on every CPU. About 30 instructions, against about
+/// 100 for libm's `sin` (the leader's input `h_ref` in synctrack-sim; docs/performance.md).
+#[inline(always)]
+pub fn sin_reduced(x: f64) -> f64 {
+    let a = x.abs();
+    // negated, so that NaN (which fails every comparison) takes libm too, in one test
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    if !(a < REDUCE_MAX) {
+        return x.sin();
+    }
+    if a < TINY {
+        // sin x rounds to x (and keeps the sign of a zero, which the kernel would not)
+        return x;
+    }
+    let t = x * std::f64::consts::FRAC_2_PI + ROUND;
+    let n = t - ROUND;
+    // x − n·PIO2_HI is exact (n·PIO2_HI is, and it is within a factor 2 of x or small)
+    let r = (x - n * PIO2_HI) - n * PIO2_LO;
+    // |r| ≤ π/4 but for the rounding of x·2/π at a quadrant's edge, where the kernels are
+    // as accurate; below 2⁻²⁶ they give r and 1, as `sin` and `cos` do.
+    let q = t.to_bits();
+    let v = if q & 1 == 0 {
+        sin_kernel(r)
+    } else {
+        cos_kernel(r)
+    };
+    // quadrants 2 and 3 negate: the sign bit flipped by bit 1 of n
+    f64::from_bits(v.to_bits() ^ ((q & 2) << 62))
 }
 
 /// Whether every lane is where [`sin`] and [`cos`] take the kernel (`2⁻²⁶ ≤ |x| ≤ π/4`; NaN
@@ -135,12 +202,7 @@ pub fn cos(x: f64) -> f64 {
     if a < TINY {
         1.0
     } else if a <= FRAC_PI_4 {
-        let z = x * x;
-        let w = z * z;
-        let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-        let hz = 0.5 * z;
-        let one_minus = 1.0 - hz;
-        one_minus + (((1.0 - one_minus) - hz) + z * r)
+        cos_kernel(x)
     } else {
         x.cos()
     }

@@ -52,3 +52,62 @@ fn libm_outside_the_kernel_range_and_for_special_values() {
     }
     assert_eq!(trig::sin(-0.0).to_bits(), (-0.0f64).to_bits());
 }
+
+/// `sin_reduced` against libm on |x| < 2¹⁷: within 2 ulp of libm's value and 2.3·10⁻¹⁶
+/// absolutely (the bound its docs give: half an ulp of the reduced argument plus the
+/// kernels' 1 ulp), on a dense grid over the leader's range, near multiples of π/2 (where
+/// the reduction cancels most), and on random points; libm itself beyond 2¹⁷ and for special
+/// values.
+#[test]
+fn sin_reduced_is_within_two_ulp_of_libm_below_2_17() {
+    let mut worst_ulp = 0u64;
+    let mut worst_abs = 0.0f64;
+    let mut check = |x: f64| {
+        let (s, l) = (trig::sin_reduced(x), x.sin());
+        let d = (s - l).abs();
+        worst_abs = worst_abs.max(d);
+        // where the result is not tiny, count ulps (a tiny result near a multiple of π is
+        // bounded absolutely only)
+        if l.abs() > 1e-3 {
+            worst_ulp = worst_ulp.max(ulps(s, l));
+        }
+    };
+    // the leader's arguments: ω t + φ over a few hundred seconds, at 1 ms
+    for k in 0..=400_000 {
+        check(k as f64 * 1e-3);
+        check(-(k as f64) * 1e-3 + 0.3);
+    }
+    // around multiples of π/2 up to 2¹⁷
+    for m in (0..83_000i64).step_by(7) {
+        let c = m as f64 * std::f64::consts::FRAC_PI_2;
+        for dx in [
+            -1e-9,
+            -3e-16 * c.max(1.0),
+            0.0,
+            2e-16 * c.max(1.0),
+            1e-9,
+            0.785,
+            -0.785,
+        ] {
+            check(c + dx);
+            check(-(c + dx));
+        }
+    }
+    // SplitMix64 draws over the whole range
+    let mut state = 11u64;
+    for _ in 0..400_000 {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        check(131_071.0 * ((z >> 11) as f64 / (1u64 << 52) as f64 * 2.0 - 1.0));
+    }
+    assert!(worst_ulp <= 2, "{worst_ulp} ulp");
+    assert!(worst_abs <= 2.3e-16, "{worst_abs:e} absolutely");
+    for x in [131_072.0, -131_072.0, 1e6, 1e300, f64::INFINITY, f64::NAN] {
+        assert_eq!(trig::sin_reduced(x).to_bits(), x.sin().to_bits(), "{x}");
+    }
+    assert_eq!(trig::sin_reduced(-0.0).to_bits(), (-0.0f64).to_bits());
+    assert_eq!(trig::sin_reduced(0.0).to_bits(), 0.0f64.to_bits());
+}

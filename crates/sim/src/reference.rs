@@ -6,6 +6,8 @@
 //! Its state is `x_d = (y_d, …, y_d^(ρ−1))`; the leader broadcasts `x_d` and the filter's
 //! right-hand side `y_d^(ρ)` at the sample instant.
 
+use std::sync::OnceLock;
+
 use crate::integrate::{Integrator, Rhs, Scratch};
 
 /// A desired-trajectory generator. The runner owns its state vector and integrates it over
@@ -96,51 +98,127 @@ impl Sinusoid {
         }
     }
 
-    /// Value at `t`.
+    /// Value at `t`. The sine is [`synctrack_plant::trig::sin_reduced`]: within 1.1·10⁻¹⁶
+    /// of libm's on the arguments below 2¹⁷ rad that any scenario's horizon gives (libm's own
+    /// beyond), at about a third of its cost, without the thread-local memo of libm's values
+    /// this replaced (docs/performance.md).
     #[inline]
     pub fn at(&self, t: f64) -> f64 {
-        self.offset + self.amplitude * sin_memo(self.frequency * t + self.phase)
+        self.offset
+            + self.amplitude * synctrack_plant::trig::sin_reduced(self.frequency * t + self.phase)
     }
-}
-
-/// `x.sin()`, remembered for the last two arguments of this thread. The leader's filter asks
-/// for `h_ref` five times per sample at three distinct times (the broadcast at `t`, then RK4's
-/// stages at `t`, `t + h/2` twice and `t + h`), so two of every five libm calls are repeats
-/// (about 150 instructions per sample, docs/performance.md). The memo is keyed on the
-/// argument's bits and returns libm's own result, so no value changes.
-#[inline]
-fn sin_memo(x: f64) -> f64 {
-    use std::cell::Cell;
-    thread_local! {
-        // (argument bits, sin) of the last two arguments, the most recent first. The empty
-        // slots hold a NaN pattern and NaN: only a NaN argument can match them, and its sine
-        // is NaN too.
-        static MEMO: Cell<[(u64, f64); 2]> = const { Cell::new([(u64::MAX, f64::NAN); 2]) };
-    }
-    let key = x.to_bits();
-    MEMO.with(|m| {
-        let [a, b] = m.get();
-        if a.0 == key {
-            a.1
-        } else if b.0 == key {
-            m.set([b, a]);
-            b.1
-        } else {
-            let v = x.sin();
-            m.set([(key, v), a]);
-            v
-        }
-    })
 }
 
 /// The all-pole filter `gain / (s^ρ + a_{ρ−1} s^{ρ−1} + … + a_0)` driven by a [`Sinusoid`],
 /// in companion (controllable canonical) form with state `(y_d, …, y_d^(ρ−1))`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct FilterReference {
     /// `a_0, …, a_{ρ−1}` (lowest order first).
     a: Vec<f64>,
     gain: f64,
     input: Sinusoid,
+    /// RK4's step as the affine map it is, for the first sample period it was asked for
+    /// ([`Rk4Map`]); only a cache of what `a`, `gain` and that period give.
+    rk4: OnceLock<Rk4Map>,
+}
+
+/// Equal filters: the same coefficients, gain and input (the cached [`Rk4Map`] aside).
+impl PartialEq for FilterReference {
+    fn eq(&self, other: &Self) -> bool {
+        self.a == other.a && self.gain == other.gain && self.input == other.input
+    }
+}
+
+/// One RK4 step of the companion form over `dt`, which is linear in the state and in the
+/// three input values RK4 reads (at `t`, `t + dt/2` and `t + dt`): the increment is
+/// `Δx = D x + w₀ h(t) + w₁ h(t + dt/2) + w₂ h(t + dt)`. `D` and the `w` are RK4's own stages
+/// run on the unit vectors and unit inputs ([`rk4_increment`]), so the map is RK4 exactly
+/// in exact arithmetic; in floating point the two round differently, by about 10⁻¹⁵ of the
+/// state per step (tested). A step is then ρ² + 3ρ multiply-adds instead of four right-hand
+/// sides and their combinations.
+#[derive(Debug, Clone)]
+struct Rk4Map {
+    /// The sample period it is for.
+    dt: f64,
+    /// `D`, row-major, ρ × ρ.
+    d: Vec<f64>,
+    /// `w₀`, `w₁`, `w₂`, one after the other (3ρ).
+    w: Vec<f64>,
+}
+
+impl Rk4Map {
+    fn new(a: &[f64], gain: f64, dt: f64) -> Self {
+        let r = a.len();
+        let (mut d, mut w) = (vec![0.0; r * r], vec![0.0; 3 * r]);
+        let mut unit = vec![0.0; r];
+        let mut inc = vec![0.0; r];
+        for j in 0..r {
+            unit.fill(0.0);
+            unit[j] = 1.0;
+            rk4_increment(a, gain, [0.0; 3], dt, &unit, &mut inc);
+            for i in 0..r {
+                d[i * r + j] = inc[i];
+            }
+        }
+        unit.fill(0.0);
+        for (m, wm) in w.chunks_exact_mut(r).enumerate() {
+            let mut hs = [0.0; 3];
+            hs[m] = 1.0;
+            rk4_increment(a, gain, hs, dt, &unit, wm);
+        }
+        Self { dt, d, w }
+    }
+
+    /// `x ← x + Δx` for the input values `hs` (at `t`, `t + dt/2`, `t + dt`).
+    #[inline(always)]
+    fn step(&self, hs: [f64; 3], x: &mut [f64]) {
+        let r = x.len();
+        if let (Ok(x4), Ok(d), Ok(w)) = (
+            <&mut [f64; 4]>::try_from(&mut *x),
+            <&[f64; 16]>::try_from(&self.d[..]),
+            <&[f64; 12]>::try_from(&self.w[..]),
+        ) {
+            let old = *x4;
+            for i in 0..4 {
+                let mut acc = w[i] * hs[0] + w[4 + i] * hs[1] + w[8 + i] * hs[2];
+                for j in 0..4 {
+                    acc += d[i * 4 + j] * old[j];
+                }
+                x4[i] += acc;
+            }
+            return;
+        }
+        let old = x.to_vec();
+        for i in 0..r {
+            let mut acc = self.w[i] * hs[0] + self.w[r + i] * hs[1] + self.w[2 * r + i] * hs[2];
+            for j in 0..r {
+                acc += self.d[i * r + j] * old[j];
+            }
+            x[i] += acc;
+        }
+    }
+}
+
+/// RK4's increment `h/6 (k₁ + 2k₂ + 2k₃ + k₄)` over `h` for the companion form of `a` and
+/// `gain` from `x`, with the input's values at the stage times given (`hs`: at the start,
+/// the middle and the end), into `out`: what [`Rk4Map`] is formed from.
+fn rk4_increment(a: &[f64], gain: f64, hs: [f64; 3], h: f64, x: &[f64], out: &mut [f64]) {
+    let r = a.len();
+    let f = |hr: f64, z: &[f64]| -> Vec<f64> {
+        let mut dz: Vec<f64> = z[1..].to_vec();
+        dz.push(companion_top(gain, hr, a.iter().zip(z)));
+        dz
+    };
+    let at = |k: &[f64], c: f64| -> Vec<f64> { (0..r).map(|i| x[i] + c * k[i]).collect() };
+    let half = 0.5 * h;
+    let k1 = f(hs[0], x);
+    let k2 = f(hs[1], &at(&k1, half));
+    let k3 = f(hs[1], &at(&k2, half));
+    let k4 = f(hs[2], &at(&k3, h));
+    let sixth = h / 6.0;
+    for i in 0..r {
+        out[i] = sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    }
 }
 
 impl FilterReference {
@@ -174,7 +252,12 @@ impl FilterReference {
                     .into(),
             );
         }
-        Ok(Self { a, gain, input })
+        Ok(Self {
+            a,
+            gain,
+            input,
+            rk4: OnceLock::new(),
+        })
     }
 
     /// The driving input.
@@ -231,10 +314,11 @@ impl Reference for FilterReference {
         dz[..r - 1].copy_from_slice(&z[1..r]);
         dz[r - 1] = self.highest(t, z);
     }
-    /// The paper's order 4 with RK4 runs the stages written out, with the order known and
-    /// the input formed once per distinct stage time ([`Reference::rhs`]'s operations: the
-    /// same values; 44 instructions per agent-step of the paper scenario fewer than the
-    /// default, measured). Any other order or integrator takes the default.
+    /// RK4 with one step per sample period takes the step as the affine map it is
+    /// ([`Rk4Map`], formed at the first call): the three input values, then ρ² + 3ρ
+    /// multiply-adds. It is RK4 in exact arithmetic and within about 10⁻¹⁵ of the state per
+    /// step of the stages' own rounding (tested). Other integrators, several substeps, or a
+    /// period other than the first one asked for take the default.
     fn advance(
         &self,
         integrator: &Integrator,
@@ -243,16 +327,21 @@ impl Reference for FilterReference {
         z: &mut [f64],
         scratch: &mut Scratch,
     ) -> Result<(), String> {
-        if let (Integrator::Rk4 { substeps }, Ok(z4), Ok(a)) = (
-            *integrator,
-            <&mut [f64; 4]>::try_from(&mut *z),
-            <&[f64; 4]>::try_from(&self.a[..]),
-        ) {
-            self.rk4_order4(a, t, dt, substeps, z4);
-            Ok(())
-        } else {
-            integrator.advance(&ReferenceRhs(self), t, dt, z, scratch)
+        if let Integrator::Rk4 { substeps: 1 } = *integrator
+            && z.len() == self.a.len()
+        {
+            let map = self.rk4.get_or_init(|| Rk4Map::new(&self.a, self.gain, dt));
+            if map.dt.to_bits() == dt.to_bits() {
+                let hs = [
+                    self.input.at(t),
+                    self.input.at(t + 0.5 * dt),
+                    self.input.at(t + dt),
+                ];
+                map.step(hs, z);
+                return Ok(());
+            }
         }
+        self.advance_default(integrator, t, dt, z, scratch)
     }
     fn output(&self, t: f64, z: &[f64], out: &mut [f64]) {
         if let (Ok(z4), Ok(out5)) = (
@@ -270,38 +359,18 @@ impl Reference for FilterReference {
 }
 
 impl FilterReference {
-    /// `rk4_advance` of [`Reference::rhs`] for order 4 written out: the same stage times,
-    /// operations and order, so the same bits (tested), with the input `h_ref` formed once
-    /// at `t + h/2` for the two stages there instead of looked up twice, and without the
-    /// integrator's dispatch.
-    #[inline(always)]
-    fn rk4_order4(&self, a: &[f64; 4], t0: f64, dt: f64, substeps: u32, x: &mut [f64; 4]) {
-        let f = |hr: f64, z: &[f64; 4]| {
-            [
-                z[1],
-                z[2],
-                z[3],
-                companion_top(self.gain, hr, a.iter().zip(z)),
-            ]
-        };
-        let h = dt / f64::from(substeps);
-        for j in 0..substeps {
-            let t = t0 + f64::from(j) * h;
-            let half = 0.5 * h;
-            let (h0, h_half, h1) = (
-                self.input.at(t),
-                self.input.at(t + half),
-                self.input.at(t + h),
-            );
-            let k1 = f(h0, x);
-            let k2 = f(h_half, &std::array::from_fn(|i| x[i] + half * k1[i]));
-            let k3 = f(h_half, &std::array::from_fn(|i| x[i] + half * k2[i]));
-            let k4 = f(h1, &std::array::from_fn(|i| x[i] + h * k3[i]));
-            let sixth = h / 6.0;
-            for i in 0..4 {
-                x[i] += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-            }
-        }
+    /// [`Reference::advance`]'s default, out of line: inlined, its integrators' frames made
+    /// the map's path save registers and set up a large stack frame at every sample.
+    #[inline(never)]
+    fn advance_default(
+        &self,
+        integrator: &Integrator,
+        t: f64,
+        dt: f64,
+        z: &mut [f64],
+        scratch: &mut Scratch,
+    ) -> Result<(), String> {
+        integrator.advance(&ReferenceRhs(self), t, dt, z, scratch)
     }
 
     /// [`FilterReference::highest`] for a filter of order 4 (`None` for another order),
@@ -338,9 +407,12 @@ mod tests {
         }
     }
 
-    /// `advance` (for order 4 with RK4 the written-out stages, otherwise the default) gives
-    /// the bits of integrating `rhs` through the trait object, as the runner did before it
-    /// called `advance`: RK4 with one and three substeps, and Dormand–Prince.
+    /// `advance` against integrating `rhs` through the trait object, as the runner did before
+    /// it called `advance`: with RK4 and one step per period (the affine map, [`Rk4Map`])
+    /// within 10⁻¹⁴ of each entry's scale after 300 steps of orders 3, 4 and 5 (7·10⁻¹⁶ seen;
+    /// the input at the wrong stage time fails it by 4·10⁻⁴); with three substeps and
+    /// Dormand–Prince (the default) the same bits; and for a second period,
+    /// after the map was formed for the first, the default's bits too.
     #[test]
     fn advance_matches_integrating_rhs_through_the_trait_object() {
         let input = Sinusoid {
@@ -362,12 +434,15 @@ mod tests {
                 atol: 1e-12,
             },
         ];
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         for den in dens {
-            let f = FilterReference::new(den, 2.5, input).unwrap();
             let r = den.len() - 1;
             for integrator in integrators {
+                let f = FilterReference::new(den, 2.5, input).unwrap();
                 let (mut a, mut b) = (vec![0.0; r], vec![0.0; r]);
                 let (mut wa, mut wb) = (Scratch::new(r), Scratch::new(r));
+                let mut scale = vec![0.0f64; r];
+                let mut worst = 0.0f64;
                 let dt = 0.01;
                 for k in 0..300 {
                     let t = k as f64 * dt;
@@ -375,26 +450,30 @@ mod tests {
                     integrator
                         .advance(&ReferenceRhs(&f as &dyn Reference), t, dt, &mut b, &mut wb)
                         .unwrap();
-                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                    assert_eq!(bits(&a), bits(&b), "order {r}, {integrator:?}, k = {k}");
+                    if integrator == (Integrator::Rk4 { substeps: 1 }) {
+                        for i in 0..r {
+                            scale[i] = scale[i].max(b[i].abs());
+                            worst = worst.max((a[i] - b[i]).abs() / scale[i].max(1e-300));
+                        }
+                    } else {
+                        assert_eq!(bits(&a), bits(&b), "order {r}, {integrator:?}, k = {k}");
+                    }
                 }
+                assert!(worst <= 1e-14, "order {r}: {worst:e} of the scale");
                 assert!(a[0] > 0.05, "the state has moved from 0: {a:?}");
+                // Another period than the one the map was formed for: the default, bit for bit.
+                let dt2 = 0.004;
+                for k in 0..50 {
+                    let t = 3.0 + k as f64 * dt2;
+                    let mut c = a.clone();
+                    f.advance(&integrator, t, dt2, &mut a, &mut wa).unwrap();
+                    integrator
+                        .advance(&ReferenceRhs(&f as &dyn Reference), t, dt2, &mut c, &mut wb)
+                        .unwrap();
+                    assert_eq!(bits(&a), bits(&c), "order {r}, {integrator:?}, dt = {dt2}");
+                }
             }
         }
-    }
-
-    /// The memo gives libm's `sin` bit for bit, through repeats, alternations and evictions.
-    #[test]
-    fn sin_memo_returns_libm_sin() {
-        let xs = [
-            0.1, 0.1, 0.2, 0.1, 0.3, 0.3, 0.2, -0.0, 0.0, 40.0005, 1e300, 0.2,
-        ];
-        for x in xs {
-            assert_eq!(super::sin_memo(x).to_bits(), x.sin().to_bits(), "x = {x}");
-        }
-        assert!(super::sin_memo(f64::NAN).is_nan());
-        // u64::MAX is a NaN pattern: the empty slots are never taken for an argument.
-        assert!(super::sin_memo(f64::from_bits(u64::MAX)).is_nan());
     }
 
     /// `rhs` and `output` are the companion form written out, bit for bit, for the paper's

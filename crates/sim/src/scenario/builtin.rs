@@ -288,19 +288,19 @@ pub(crate) fn register(r: &mut Registry) {
     r.plant_raw(
         "xcell50",
         "The X-Cell 50 helicopter in vertical flight (the paper's (27)); `params` default to the paper's constants; supports `uncertainty`.",
-        schema::<XCell50Params>(),
+        schema::<XCell50Params>,
         Arc::new(xcell50),
     );
     r.plant_raw(
         "chain",
         "A chain of integrators y^(ρ) = b0 + Σ drift_j x_j + g0 (u + d), no internal dynamics.",
-        schema::<ChainParams>(),
+        schema::<ChainParams>,
         Arc::new(chain),
     );
     r.plant_raw(
         "quadrotor_altitude",
         "The altitude channel of a quadrotor (z, w, ω), put into normal form by automatic differentiation; relative degree 3.",
-        schema::<QuadrotorParams>(),
+        schema::<QuadrotorParams>,
         Arc::new(quadrotor),
     );
     let laws = [
@@ -321,7 +321,7 @@ pub(crate) fn register(r: &mut Registry) {
         ),
     ];
     for (name, variant, description) in laws {
-        r.law_raw(name, description, sync_schema(), sync_law(variant));
+        r.law_raw(name, description, sync_schema, sync_law(variant));
     }
     for alias in ["synchronised", "synchronized", "paper"] {
         // `sync` was registered just above.
@@ -330,13 +330,13 @@ pub(crate) fn register(r: &mut Registry) {
     r.law_raw(
         "zhang_lewis",
         "Zhang and Lewis (Automatica 2012): cooperative adaptive NN tracking on the sliding-mode error of the local neighbourhood error, NN of the agent's own state, no neighbour's highest derivative; input scaled by 1/g_nominal (docs/comparison.md).",
-        with_nn(schema::<ZhangLewisParams>(), &[], &[]),
+        || with_nn(schema::<ZhangLewisParams>(), &[], &[]),
         zhang_lewis_law(),
     );
     r.law_raw(
         "feedback_linearising",
         "Consensus tracking with the model known: u = (y_r^(rho) - sum lambda_j zbar_(j+1) - k s - b(x)) / g(x), the only law given the plant's b and g (docs/comparison.md).",
-        schema::<FeedbackLinearisingParams>(),
+        schema::<FeedbackLinearisingParams>,
         feedback_linearising_law(),
     );
 }

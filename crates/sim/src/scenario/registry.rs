@@ -45,7 +45,7 @@
 
 use std::collections::BTreeMap;
 use std::fmt;
-use std::sync::Arc;
+use std::sync::{Arc, LazyLock};
 
 use schemars::JsonSchema;
 use serde::de::DeserializeOwned;
@@ -280,16 +280,28 @@ pub(crate) type LawBuild = dyn Fn(
 
 struct Entry<B: ?Sized> {
     description: String,
-    schema: Value,
+    schema: Schema,
     build: Arc<B>,
     /// The canonical name, for an alias.
     alias_of: Option<String>,
 }
 
-fn entry<B: ?Sized>(description: &str, schema: Value, build: Arc<B>) -> Arc<Entry<B>> {
+/// A plant's or law's JSON Schema, made the first time [`Registry::json_schema`] asks for it
+/// instead of when a built-in entry is registered: every `synctrack` command builds the
+/// built-in registry, and its schemas took 2.5·10⁶ instructions (about 1 % of the paper run,
+/// docs/performance.md), which only the commands that print the schema need. (The entries
+/// of [`Registry::plant`] and [`Registry::law`] make theirs when registered.) Shared by an
+/// alias and its law.
+type Schema = Arc<LazyLock<Value, Box<dyn FnOnce() -> Value + Send>>>;
+
+fn entry<B: ?Sized>(
+    description: &str,
+    schema: impl FnOnce() -> Value + Send + 'static,
+    build: Arc<B>,
+) -> Arc<Entry<B>> {
     Arc::new(Entry {
         description: description.to_owned(),
-        schema,
+        schema: Arc::new(LazyLock::new(Box::new(schema))),
         build,
         alias_of: None,
     })
@@ -396,7 +408,9 @@ impl Registry {
             }
             Ok(Arc::new(Plants::each(plants)) as Arc<dyn PlantTeam>)
         };
-        self.plant_raw(name, description, schema_of::<T>(), Arc::new(b))
+        // made now: `T` need not be `'static`, which a lazy schema of it would ask
+        let schema = schema_of::<T>();
+        self.plant_raw(name, description, move || schema, Arc::new(b))
     }
 
     /// Register law `name`: `build` gets the `controller` object less `law` parsed as `T`,
@@ -416,14 +430,16 @@ impl Registry {
             fits(&law, ctx)?;
             Ok(Arc::new(CustomLaw(law)) as Arc<dyn LawPrototype>)
         };
-        self.law_raw(name, description, schema_of::<T>(), Arc::new(b))
+        // made now: `T` need not be `'static`, which a lazy schema of it would ask
+        let schema = schema_of::<T>();
+        self.law_raw(name, description, move || schema, Arc::new(b))
     }
 
     pub(crate) fn plant_raw(
         &mut self,
         name: &str,
         description: &str,
-        schema: Value,
+        schema: impl FnOnce() -> Value + Send + 'static,
         build: Arc<PlantBuild>,
     ) -> &mut Self {
         self.plants
@@ -435,7 +451,7 @@ impl Registry {
         &mut self,
         name: &str,
         description: &str,
-        schema: Value,
+        schema: impl FnOnce() -> Value + Send + 'static,
         build: Arc<LawBuild>,
     ) -> &mut Self {
         self.laws
@@ -451,7 +467,7 @@ impl Registry {
             .ok_or_else(|| SimError::Setup(format!("no law `{name}` to alias")))?;
         let a = Entry {
             description: format!("alias of `{name}`"),
-            schema: e.schema.clone(),
+            schema: Arc::clone(&e.schema),
             build: Arc::clone(&e.build),
             alias_of: Some(name.to_owned()),
         };
@@ -522,7 +538,7 @@ impl Registry {
             .map(std::mem::take)
             .unwrap_or_default();
         let plants = self.plants.iter().map(|(name, e)| {
-            let params = absorb_defs(e.schema.clone(), &mut defs);
+            let params = absorb_defs(Value::clone(&e.schema), &mut defs);
             serde_json::json!({
                 "description": e.description,
                 "properties": { "model": { "const": name }, "params": params },
@@ -531,7 +547,7 @@ impl Registry {
         });
         let plants: Vec<Value> = plants.collect();
         let laws = self.laws.iter().map(|(name, e)| {
-            let mut schema = absorb_defs(e.schema.clone(), &mut defs);
+            let mut schema = absorb_defs(Value::clone(&e.schema), &mut defs);
             if let Some(props) = schema.get_mut("properties").and_then(Value::as_object_mut) {
                 props.insert("law".into(), serde_json::json!({ "const": name }));
             }

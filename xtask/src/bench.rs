@@ -6,7 +6,8 @@
 //!   summary.json), median of several runs, and its real-time factor;
 //! - the per-agent-step cost of the runner for N = 6, 100, 10⁴, 10⁵ followers on one thread
 //!   (random sparse DAGs with mean in-degree 3, the swarm scenario's team and graph; the median
-//!   of three alternated rounds over the four sizes, one with `--quick`), and on two
+//!   and the fastest of five alternated rounds over the four sizes, one with `--quick`), the
+//!   spread over N of both, and on two
 //!   threads for the large teams, with the parallel efficiency and a check that one and two
 //!   threads give byte-identical outputs;
 //! - the bare cost of the basis evaluation plus the θ̂ update from the criterion bench
@@ -268,9 +269,11 @@ pub fn bench(opts: &Options) -> Result<()> {
     // 2. Per-agent-step cost against N, one thread; two threads for the large teams. The
     // one-thread runs go in alternated rounds (N = 6, 100, 10⁴, 10⁵, then again), and the
     // medians are compared: one run per N is one sample of a shared machine, whose speed
-    // drifts by ±20 % over minutes (docs/performance.md).
+    // drifts by ±20 % over minutes (docs/performance.md). The fastest rounds are compared
+    // too: a shared machine's noise only ever adds time, so the fastest of five rounds is the
+    // nearest to what the work itself costs.
     let budget = if opts.quick { 2e6 } else { 2e7 };
-    let rounds = if opts.quick { 1 } else { 3 };
+    let rounds = if opts.quick { 1 } else { 5 };
     let sizes = [6usize, 100, 10_000, 100_000];
     let teams: Vec<(usize, usize, Value)> = sizes
         .iter()
@@ -292,10 +295,12 @@ pub fn bench(opts: &Options) -> Result<()> {
         }
     }
     let mut one_thread = Vec::new();
+    let mut fastest = Vec::new();
     for (i, (n, samples, s)) in teams.iter().enumerate() {
         let ns: Vec<f64> = rates[i].iter().map(|r| 1e9 / r).collect();
         let med = median(ns.clone());
         one_thread.push((*n, med));
+        fastest.push(ns.iter().copied().fold(f64::INFINITY, f64::min));
         let spread = if ns.len() > 1 {
             let (lo, hi) = ns.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
                 (lo.min(v), hi.max(v))
@@ -335,12 +340,23 @@ pub fn bench(opts: &Options) -> Result<()> {
         }
     }
     let costs: Vec<f64> = one_thread.iter().map(|(_, c)| *c).collect();
-    let flat = costs.iter().copied().fold(0.0, f64::max)
-        / costs.iter().copied().fold(f64::INFINITY, f64::min);
+    let spread = |v: &[f64]| {
+        v.iter().copied().fold(0.0, f64::max) / v.iter().copied().fold(f64::INFINITY, f64::min)
+    };
     let _ = writeln!(
         table,
-        "| per-agent-step cost, max/min over N = 6 … 10⁵ (1 thread, medians) | {flat:.2}× |"
+        "| per-agent-step cost, max/min over N = 6 … 10⁵ (1 thread, medians) | {:.2}× |",
+        spread(&costs)
     );
+    if rounds > 1 {
+        let list: Vec<String> = fastest.iter().map(|c| format!("{c:.1}")).collect();
+        let _ = writeln!(
+            table,
+            "| per-agent-step cost, max/min over N = 6 … 10⁵ (1 thread, fastest of {rounds} rounds: {} ns) | {:.2}× |",
+            list.join(" / "),
+            spread(&fastest)
+        );
+    }
 
     // 3. The bare cost: basis + θ̂ update (criterion).
     let id = "rbf_basis/n10_l40_basis_and_theta_update";

@@ -154,12 +154,15 @@ pub fn sin_reduced(x: f64) -> f64 {
 /// Whether every lane is where [`sin`] and [`cos`] take the kernel (`2⁻²⁶ ≤ |x| ≤ π/4`; NaN
 /// is not), tested without a branch per lane.
 #[inline(always)]
-#[allow(clippy::manual_range_contains)] // `contains` short-circuits: a branch per bound
 fn in_kernel(xs: &[f64; 4]) -> bool {
-    xs.iter().fold(true, |ok, &x| {
-        let a = x.abs();
-        ok & (a >= TINY) & (a <= FRAC_PI_4)
-    })
+    // |x| as its bits, which order as the values do for non-negative doubles (NaN above
+    // everything): the two bounds as two integer comparisons per lane, which LLVM can do
+    // in vector registers
+    const LO: i64 = TINY.to_bits() as i64;
+    const HI: i64 = FRAC_PI_4.to_bits() as i64;
+    let b = xs.map(|x| (x.to_bits() & !(1u64 << 63)) as i64);
+    let ok = b.map(|v| i64::from(v >= LO) & i64::from(v <= HI));
+    (ok[0] & ok[1] & ok[2] & ok[3]) != 0
 }
 
 /// [`sin`] of four values at once, bit for bit: when every lane is inside the kernel's range

@@ -103,8 +103,8 @@ impl XCell50 {
     }
 
     /// Every bound of the envelope held by the five entries `z` (finiteness aside), without a
-    /// branch per bound: the test of [`XCell50::check_envelope`] and, lane by lane, of
-    /// `envelope_holds_lanes`.
+    /// branch per bound: the test of [`XCell50::check_envelope`] (`envelope_holds_lanes` makes
+    /// the same comparisons as signs of differences, in lanes).
     #[inline(always)]
     #[allow(clippy::manual_range_contains)] // `contains` short-circuits: a branch per bound
     fn bounds_hold(&self, z: &[f64; 5]) -> bool {
@@ -270,11 +270,41 @@ impl Plant for XCell50 {
         let Ok(x) = <&[Lanes; 5]>::try_from(x) else {
             return false;
         };
-        let mut ok = [false; LANES];
-        for (l, ok) in ok.iter_mut().enumerate() {
-            *ok = self.bounds_hold(&x.map(|entry| entry[l]));
+        // [`XCell50::bounds_hold`] in lanes: with every entry finite, `v > lo` is `v − lo > 0`
+        // and `v ≤ hi` is `hi − v ≥ 0` exactly (a difference of two distinct doubles is never
+        // 0), so each bound is the sign of one vector subtraction, and the signs of all of
+        // them are tested at once on their bits as integers, which LLVM keeps in vector
+        // registers (lane by lane, as `bool`s, it did not: docs/performance.md). A bound of
+        // −0 can only make this say "outside" where the scalar test says inside, which
+        // costs the runner the scalar check, never a missed violation.
+        let e = &self.params.envelope;
+        let [z1, z2, z3, z4, z5] = x.map(V4::new);
+        let k = V4::splat;
+        let abs = |v: V4| V4::new(v.to_array().map(f64::abs));
+        // ≥ 0 needed: the sign bit clear
+        let nonneg = [
+            k(e.rotor_speed_max) - z3,
+            z4 - k(e.pitch_min),
+            k(e.pitch_max) - z4,
+            z1 - k(e.altitude_min),
+            k(e.altitude_max) - z1,
+            k(e.vertical_speed_max) - abs(z2),
+            k(e.pitch_rate_max) - abs(z5),
+        ];
+        let bits = |v: V4| v.to_array().map(f64::to_bits);
+        let mut signs = [0u64; LANES];
+        for d in nonneg {
+            let b = bits(d);
+            for l in 0..LANES {
+                signs[l] |= b[l];
+            }
         }
-        all_finite_lanes(x) & ok[0] & ok[1] & ok[2] & ok[3]
+        // > 0 needed for the rotor speed: as an integer, the difference's bits above 0
+        let above = bits(z3 - k(e.rotor_speed_min));
+        let ok: [u64; LANES] = std::array::from_fn(|l| {
+            u64::from(signs[l] >> 63 == 0) & u64::from((above[l] as i64) > 0)
+        });
+        all_finite_lanes(x) & ((ok[0] & ok[1] & ok[2] & ok[3]) != 0)
     }
     /// [`Plant::rhs`] in four lanes: `drift_f64`'s operations in the same order, on
     /// whole lanes at a time ([`V4`], one vector instruction each), with

@@ -122,7 +122,7 @@ pub struct FilterReference {
     rk4: OnceLock<Rk4Map>,
 }
 
-/// Equal filters: the same coefficients, gain and input (the cached [`Rk4Map`] aside).
+/// Equal filters: the same coefficients, gain and input (the cached RK4 map aside).
 impl PartialEq for FilterReference {
     fn eq(&self, other: &Self) -> bool {
         self.a == other.a && self.gain == other.gain && self.input == other.input
@@ -315,7 +315,7 @@ impl Reference for FilterReference {
         dz[r - 1] = self.highest(t, z);
     }
     /// RK4 with one step per sample period takes the step as the affine map it is
-    /// ([`Rk4Map`], formed at the first call): the three input values, then ρ² + 3ρ
+    /// (`Rk4Map`, formed at the first call): the three input values, then ρ² + 3ρ
     /// multiply-adds. It is RK4 in exact arithmetic and within about 10⁻¹⁵ of the state per
     /// step of the stages' own rounding (tested). Other integrators, several substeps, or a
     /// period other than the first one asked for take the default.

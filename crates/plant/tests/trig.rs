@@ -10,6 +10,16 @@ fn ulps(a: f64, b: f64) -> u64 {
     a.to_bits().abs_diff(b.to_bits())
 }
 
+/// The next SplitMix64 draw from `state`, as a double uniform on [−1, 1).
+fn splitmix_unit(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
 #[test]
 fn within_one_ulp_of_libm_on_the_kernel_range() {
     let lim = std::f64::consts::FRAC_PI_4;
@@ -28,12 +38,7 @@ fn within_one_ulp_of_libm_on_the_kernel_range() {
     // SplitMix64 draws, and the edges and tiny arguments
     let mut state = 7u64;
     for _ in 0..400_000 {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        check(lim * ((z >> 11) as f64 / (1u64 << 52) as f64 - 1.0));
+        check(lim * splitmix_unit(&mut state));
     }
     for x in [0.0, -0.0, 1e-300, 1e-8, -1e-8, lim, -lim, 0.02, 0.6] {
         check(x);
@@ -96,12 +101,7 @@ fn sin_reduced_is_within_two_ulp_of_libm_below_2_17() {
     // SplitMix64 draws over the whole range
     let mut state = 11u64;
     for _ in 0..400_000 {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        check(131_071.0 * ((z >> 11) as f64 / (1u64 << 52) as f64 * 2.0 - 1.0));
+        check(131_071.0 * splitmix_unit(&mut state));
     }
     assert!(worst_ulp <= 2, "{worst_ulp} ulp");
     assert!(worst_abs <= 2.3e-16, "{worst_abs:e} absolutely");

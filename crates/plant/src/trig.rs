@@ -121,8 +121,8 @@ const REDUCE_MAX: f64 = 131_072.0;
 /// kernels are within 1 ulp; so the result is within about 2 ulp of libm's, and within
 /// 2.3·10⁻¹⁶ absolutely (tested on a grid and on random points of |x| < 2¹⁷, `tests/trig.rs`,
 /// where the worst seen is 1 ulp and 1.1·10⁻¹⁶).
-/// No fused multiply-add: the same bits on every CPU. About 30 instructions, against about
-/// 100 for libm's `sin` (the leader's input `h_ref` in synctrack-sim; docs/performance.md).
+/// No fused multiply-add: the same bits on every CPU. About 50 instructions inlined, against
+/// about 108 for libm's `sin` (the leader's input `h_ref` in synctrack-sim; docs/performance.md).
 #[inline(always)]
 pub fn sin_reduced(x: f64) -> f64 {
     let a = x.abs();

@@ -99,9 +99,9 @@ impl Sinusoid {
     }
 
     /// Value at `t`. The sine is [`synctrack_plant::trig::sin_reduced`]: within 1.1·10⁻¹⁶
-    /// of libm's on the arguments below 2¹⁷ rad that any scenario's horizon gives (libm's own
-    /// beyond), at about a third of its cost, without the thread-local memo of libm's values
-    /// this replaced (docs/performance.md).
+    /// of libm's for arguments `frequency·t + phase` below 2¹⁷ rad (the paper's reach 40 rad;
+    /// libm's own beyond), at about half its cost, without the thread-local memo of libm's
+    /// values this replaced (docs/performance.md).
     #[inline]
     pub fn at(&self, t: f64) -> f64 {
         self.offset

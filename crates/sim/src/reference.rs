@@ -8,7 +8,7 @@
 
 use std::sync::OnceLock;
 
-use crate::integrate::{Integrator, Rhs, Scratch};
+use crate::integrate::{Integrator, Rhs, Scratch, rk4_step};
 
 /// A desired-trajectory generator. The runner owns its state vector and integrates it over
 /// each period with the same integrator as the plants (so a generator is an ODE
@@ -131,11 +131,11 @@ impl PartialEq for FilterReference {
 
 /// One RK4 step of the companion form over `dt`, which is linear in the state and in the
 /// three input values RK4 reads (at `t`, `t + dt/2` and `t + dt`): the increment is
-/// `Δx = D x + w₀ h(t) + w₁ h(t + dt/2) + w₂ h(t + dt)`. `D` and the `w` are RK4's own stages
-/// run on the unit vectors and unit inputs ([`rk4_increment`]), so the map is RK4 exactly
+/// `Δx = D x + w₀ h(t) + w₁ h(t + dt/2) + w₂ h(t + dt)`. `D` and the `w` are the workspace's
+/// RK4 step ([`rk4_step`]) run on the unit vectors and unit inputs, so the map is RK4 exactly
 /// in exact arithmetic; in floating point the two round differently, by about 10⁻¹⁵ of the
 /// state per step (tested). A step is then ρ² + 3ρ multiply-adds instead of four right-hand
-/// sides and their combinations.
+/// sides and their combinations. Filters of order up to [`MAP_MAX_ORDER`] take it.
 #[derive(Debug, Clone)]
 struct Rk4Map {
     /// The sample period it is for.
@@ -146,78 +146,109 @@ struct Rk4Map {
     w: Vec<f64>,
 }
 
+/// The highest filter order [`Rk4Map`] is formed for: its step keeps the old state on the
+/// stack, in an array of the order's length.
+const MAP_MAX_ORDER: usize = 8;
+
+/// The companion form of `a` and `gain` at `base + y`, with the input's values given at
+/// RK4's stage times from 0 over `h` (`hs`: at the start, the middle, the end): what
+/// [`Rk4Map`] probes. RK4 from `y = 0` then gives the increment from `base` itself, without
+/// the cancellation of stepping from `base` and subtracting it; its stages form `base + c·k`
+/// as a step from `base` does, so the increment has the same bits.
+struct Probe<'a> {
+    a: &'a [f64],
+    gain: f64,
+    hs: [f64; 3],
+    h: f64,
+    base: &'a [f64],
+}
+
+impl Rhs for Probe<'_> {
+    fn eval(&self, t: f64, y: &[f64], dz: &mut [f64]) {
+        // RK4's stage times from 0 are exactly 0, h/2 and h
+        let hr = if t < 0.25 * self.h {
+            self.hs[0]
+        } else if t < 0.75 * self.h {
+            self.hs[1]
+        } else {
+            self.hs[2]
+        };
+        let r = self.a.len();
+        let mut z = [0.0; MAP_MAX_ORDER];
+        for ((zi, &yi), &bi) in z.iter_mut().zip(y).zip(self.base) {
+            *zi = bi + yi;
+        }
+        dz[..r - 1].copy_from_slice(&z[1..r]);
+        dz[r - 1] = companion_top(self.gain, hr, self.a.iter().zip(&z[..r]));
+    }
+}
+
 impl Rk4Map {
     fn new(a: &[f64], gain: f64, dt: f64) -> Self {
         let r = a.len();
+        let mut scratch = Scratch::new(r);
+        // The workspace's RK4 step from `base` with the inputs `hs`, as an increment.
+        let mut increment = |base: &[f64], hs: [f64; 3], out: &mut [f64]| {
+            out.fill(0.0);
+            let probe = Probe {
+                a,
+                gain,
+                hs,
+                h: dt,
+                base,
+            };
+            rk4_step(&probe, 0.0, dt, out, &mut scratch);
+        };
         let (mut d, mut w) = (vec![0.0; r * r], vec![0.0; 3 * r]);
-        let mut unit = vec![0.0; r];
-        let mut inc = vec![0.0; r];
+        let (mut unit, mut inc) = (vec![0.0; r], vec![0.0; r]);
         for j in 0..r {
             unit.fill(0.0);
             unit[j] = 1.0;
-            rk4_increment(a, gain, [0.0; 3], dt, &unit, &mut inc);
-            for i in 0..r {
-                d[i * r + j] = inc[i];
+            increment(&unit, [0.0; 3], &mut inc);
+            for (i, &v) in inc.iter().enumerate() {
+                d[i * r + j] = v;
             }
         }
         unit.fill(0.0);
         for (m, wm) in w.chunks_exact_mut(r).enumerate() {
             let mut hs = [0.0; 3];
             hs[m] = 1.0;
-            rk4_increment(a, gain, hs, dt, &unit, wm);
+            increment(&unit, hs, wm);
         }
         Self { dt, d, w }
     }
 
-    /// `x ← x + Δx` for the input values `hs` (at `t`, `t + dt/2`, `t + dt`).
+    /// `x ← x + Δx` for the input values `hs` (at `t`, `t + dt/2`, `t + dt`); `x` has at
+    /// most [`MAP_MAX_ORDER`] entries.
     #[inline(always)]
     fn step(&self, hs: [f64; 3], x: &mut [f64]) {
-        let r = x.len();
-        if let (Ok(x4), Ok(d), Ok(w)) = (
-            <&mut [f64; 4]>::try_from(&mut *x),
-            <&[f64; 16]>::try_from(&self.d[..]),
-            <&[f64; 12]>::try_from(&self.w[..]),
-        ) {
-            let old = *x4;
-            for i in 0..4 {
-                let mut acc = w[i] * hs[0] + w[4 + i] * hs[1] + w[8 + i] * hs[2];
-                for j in 0..4 {
-                    acc += d[i * 4 + j] * old[j];
+        macro_rules! fixed {
+            ($($n:literal)*) => {
+                match x.len() {
+                    $($n => self.step_n::<$n>(hs, x.try_into().unwrap()),)*
+                    _ => unreachable!("the map is formed for orders up to MAP_MAX_ORDER"),
                 }
-                x4[i] += acc;
-            }
-            return;
+            };
         }
-        let old = x.to_vec();
-        for i in 0..r {
-            let mut acc = self.w[i] * hs[0] + self.w[r + i] * hs[1] + self.w[2 * r + i] * hs[2];
-            for j in 0..r {
-                acc += self.d[i * r + j] * old[j];
+        fixed!(1 2 3 4 5 6 7 8)
+    }
+
+    /// [`Rk4Map::step`] for order `N`: `Δx_i = (w₀ᵢ h₀ + w₁ᵢ h₁ + w₂ᵢ h₂) + Σ_j D_ij x_j`, over
+    /// arrays of the order's length.
+    #[inline(always)]
+    fn step_n<const N: usize>(&self, hs: [f64; 3], x: &mut [f64; N]) {
+        let (d, w): (&[[f64; N]; N], &[[f64; N]; 3]) = (
+            self.d.as_chunks::<N>().0.try_into().unwrap(),
+            self.w.as_chunks::<N>().0.try_into().unwrap(),
+        );
+        let old = *x;
+        for i in 0..N {
+            let mut acc = w[0][i] * hs[0] + w[1][i] * hs[1] + w[2][i] * hs[2];
+            for j in 0..N {
+                acc += d[i][j] * old[j];
             }
             x[i] += acc;
         }
-    }
-}
-
-/// RK4's increment `h/6 (k₁ + 2k₂ + 2k₃ + k₄)` over `h` for the companion form of `a` and
-/// `gain` from `x`, with the input's values at the stage times given (`hs`: at the start,
-/// the middle and the end), into `out`: what [`Rk4Map`] is formed from.
-fn rk4_increment(a: &[f64], gain: f64, hs: [f64; 3], h: f64, x: &[f64], out: &mut [f64]) {
-    let r = a.len();
-    let f = |hr: f64, z: &[f64]| -> Vec<f64> {
-        let mut dz: Vec<f64> = z[1..].to_vec();
-        dz.push(companion_top(gain, hr, a.iter().zip(z)));
-        dz
-    };
-    let at = |k: &[f64], c: f64| -> Vec<f64> { (0..r).map(|i| x[i] + c * k[i]).collect() };
-    let half = 0.5 * h;
-    let k1 = f(hs[0], x);
-    let k2 = f(hs[1], &at(&k1, half));
-    let k3 = f(hs[1], &at(&k2, half));
-    let k4 = f(hs[2], &at(&k3, h));
-    let sixth = h / 6.0;
-    for i in 0..r {
-        out[i] = sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     }
 }
 
@@ -317,8 +348,8 @@ impl Reference for FilterReference {
     /// RK4 with one step per sample period takes the step as the affine map it is
     /// (`Rk4Map`, formed at the first call): the three input values, then ρ² + 3ρ
     /// multiply-adds. It is RK4 in exact arithmetic and within about 10⁻¹⁵ of the state per
-    /// step of the stages' own rounding (tested). Other integrators, several substeps, or a
-    /// period other than the first one asked for take the default.
+    /// step of the stages' own rounding (tested). Other integrators, several substeps, orders
+    /// above 8, or a period other than the first one asked for take the default.
     fn advance(
         &self,
         integrator: &Integrator,
@@ -329,6 +360,7 @@ impl Reference for FilterReference {
     ) -> Result<(), String> {
         if let Integrator::Rk4 { substeps: 1 } = *integrator
             && z.len() == self.a.len()
+            && z.len() <= MAP_MAX_ORDER
         {
             let map = self.rk4.get_or_init(|| Rk4Map::new(&self.a, self.gain, dt));
             if map.dt.to_bits() == dt.to_bits() {
@@ -341,7 +373,7 @@ impl Reference for FilterReference {
                 return Ok(());
             }
         }
-        self.advance_default(integrator, t, dt, z, scratch)
+        integrator.advance(&ReferenceRhs(self), t, dt, z, scratch)
     }
     fn output(&self, t: f64, z: &[f64], out: &mut [f64]) {
         if let (Ok(z4), Ok(out5)) = (
@@ -359,20 +391,6 @@ impl Reference for FilterReference {
 }
 
 impl FilterReference {
-    /// [`Reference::advance`]'s default, out of line: inlined, its integrators' frames made
-    /// the map's path save registers and set up a large stack frame at every sample.
-    #[inline(never)]
-    fn advance_default(
-        &self,
-        integrator: &Integrator,
-        t: f64,
-        dt: f64,
-        z: &mut [f64],
-        scratch: &mut Scratch,
-    ) -> Result<(), String> {
-        integrator.advance(&ReferenceRhs(self), t, dt, z, scratch)
-    }
-
     /// [`FilterReference::highest`] for a filter of order 4 (`None` for another order),
     /// inlined with the length known.
     #[inline(always)]
@@ -411,8 +429,9 @@ mod tests {
     /// it called `advance`: with RK4 and one step per period (the affine map, [`Rk4Map`])
     /// within 10⁻¹⁴ of each entry's scale after 300 steps of orders 3, 4 and 5 (7·10⁻¹⁶ seen;
     /// the input at the wrong stage time fails it by 4·10⁻⁴); with three substeps and
-    /// Dormand–Prince (the default) the same bits; and for a second period,
-    /// after the map was formed for the first, the default's bits too.
+    /// Dormand–Prince (the default) the same bits; for a second period, after the map was
+    /// formed for the first, the default's bits too; and above order 8, where no map is
+    /// formed, the default's bits with RK4 as well.
     #[test]
     fn advance_matches_integrating_rhs_through_the_trait_object() {
         let input = Sinusoid {
@@ -474,6 +493,27 @@ mod tests {
                 }
             }
         }
+        // Above order 8 no map is formed: RK4 with one substep is the default, bit for bit
+        // ((s + 1)⁹, Hurwitz).
+        let den9 = [1.0, 9.0, 36.0, 84.0, 126.0, 126.0, 84.0, 36.0, 9.0, 1.0];
+        let f = FilterReference::new(&den9, 1.0, input).unwrap();
+        let rk4 = Integrator::Rk4 { substeps: 1 };
+        let (mut a, mut b) = (vec![0.0; 9], vec![0.0; 9]);
+        let (mut wa, mut wb) = (Scratch::new(9), Scratch::new(9));
+        for k in 0..100 {
+            let t = k as f64 * 0.01;
+            f.advance(&rk4, t, 0.01, &mut a, &mut wa).unwrap();
+            rk4.advance(
+                &ReferenceRhs(&f as &dyn Reference),
+                t,
+                0.01,
+                &mut b,
+                &mut wb,
+            )
+            .unwrap();
+            assert_eq!(bits(&a), bits(&b), "order 9, k = {k}");
+        }
+        assert!(a[8].abs() > 0.1, "the state has moved from 0: {a:?}");
     }
 
     /// `rhs` and `output` are the companion form written out, bit for bit, for the paper's
